@@ -1,0 +1,36 @@
+cmake_minimum_required(VERSION 3.22)
+project(cmglab VERSION 0.1 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CMGLAB_WITH_CERES "Build the Ceres back-end (solvers/ceres)" ON)
+option(CMGLAB_WITH_IPOPT "Build the Ipopt back-end (solvers/ipopt)" ON)
+option(CMGLAB_WITH_NLOPT "Build the NLopt back-end (solvers/nlopt)" ON)
+option(CMGLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(CMGLAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
+option(CMGLAB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(CMGLAB_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+
+add_subdirectory(lib)
+add_subdirectory(solvers)
+add_subdirectory(experiments)
+
+if(CMGLAB_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CMGLAB_BUILD_BENCHMARKS)
+  add_subdirectory(benchmarks)
+endif()

@@ -1,0 +1,43 @@
+// V3 = −½ ln det A (paper eq. 18), derivatives eq. (20) in the adjugate form of eq. (21).
+//
+// Eq. (21) as printed drops terms; the correct form (NOTES.md §4), with Â = adj A:
+//   V3,i  = f_iᵀÂh_i / |A|
+//   V3,ii = [(f_iᵀÂf_i − |A|)(h_iᵀÂh_i + |A|) + |A|² + (f_iᵀÂh_i)²] / |A|²
+//   V3,ij = [(f_iᵀÂf_j)(h_jᵀÂh_i) + (f_iᵀÂh_j)(f_jᵀÂh_i)] / |A|²
+// The numerators are finite at |A| = 0, so the limited derivatives of eq. (22) (ε = |A|/Th) are
+// numerator/Th and numerator/Th², exact at an exact singularity.
+#include <cmath>
+#include <limits>
+
+#include "index_internal.hpp"
+
+namespace cmglab::internal {
+
+template <int N>
+void EvalLogDet(IndexWorkspace<N>& ws, Order order, const IndexOptions& options,
+                IndexResult<N>* out) {
+  const double det = ws.det;
+  const bool singular = det <= ws.det_tol;
+  out->value = singular ? std::numeric_limits<double>::infinity() : -0.5 * std::log(det);
+  out->limiter_quantity = det;
+  out->epsilon = LimiterEpsilon(det, options.limiter_threshold);
+  if (order == Order::kValue) return;
+  const auto& F = ws.kin.F;
+  const auto& H = ws.kin.H;
+  ws.Pfh.noalias() = F.transpose() * ws.adj * H;
+  // Scale 1/|A| unlimited, 1/Th when limited: ε V,i = (|A|/Th)(num/|A|) = num/Th.
+  const double limited = out->epsilon < 1.0;
+  const double denom = limited ? options.limiter_threshold : ws.det_eff;
+  out->gradient = ws.Pfh.diagonal() / denom;
+  if (order != Order::kHessian) return;
+  ws.Pff.noalias() = F.transpose() * ws.adj * F;
+  ws.Phh.noalias() = H.transpose() * ws.adj * H;
+  const double d = std::max(det, 0.0);
+  out->hessian = ws.Pfh.cwiseProduct(ws.Pfh.transpose()) + ws.Pff.cwiseProduct(ws.Phh);
+  out->hessian.diagonal() += d * (ws.Pff.diagonal() - ws.Phh.diagonal());
+  out->hessian /= denom * denom;
+}
+
+CMGLAB_INSTANTIATE_INDEX(EvalLogDet)
+
+}  // namespace cmglab::internal
