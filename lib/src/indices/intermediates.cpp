@@ -37,10 +37,13 @@ template <int N>
 void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
   const Kinematics<N>& K = ws->kin;
   const int n = static_cast<int>(K.F.cols());
-  Eigen::SelfAdjointEigenSolver<Mat3> es(K.A);  // ascending
+  // Eigenvectors only when derivatives are asked for (ascending order from Eigen).
+  const bool vectors = order != Order::kValue;
+  Eigen::SelfAdjointEigenSolver<Mat3> es(K.A, vectors ? Eigen::ComputeEigenvectors
+                                                      : Eigen::EigenvaluesOnly);
   for (int k = 0; k < 3; ++k) {
     ws->lambda[k] = es.eigenvalues()[2 - k];
-    ws->X.col(k) = es.eigenvectors().col(2 - k);
+    if (vectors) ws->X.col(k) = es.eigenvectors().col(2 - k);
   }
   // Groups of (numerically) repeated eigenvalues; group[k] is a label, members are contiguous.
   int group[3] = {0, 0, 0};

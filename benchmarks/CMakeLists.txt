@@ -1,0 +1,10 @@
+# Google Benchmark programs. Run e.g.
+#   build/benchmarks/indices_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+find_package(benchmark REQUIRED)
+
+function(cmglab_add_benchmark name)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE cmglab::core benchmark::benchmark)
+endfunction()
+
+cmglab_add_benchmark(indices_benchmark indices_benchmark.cpp)

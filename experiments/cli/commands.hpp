@@ -1,0 +1,18 @@
+// The cmglab subcommands. Each registers its options on the CLI11 app and returns the action
+// to run when it was chosen (exit status: 0 ok, 1 a run failed, 2 bad input).
+#pragma once
+
+#include <functional>
+
+#include <CLI/CLI.hpp>
+
+namespace cmglab::cli {
+
+using Action = std::function<int()>;
+
+Action AddEval(CLI::App& app);       // eval.cpp: one index at one configuration, JSON
+Action AddSteer(CLI::App& app);      // steer.cpp: one steering-law step, JSON
+Action AddRun(CLI::App& app);        // run.cpp: run one experiment TOML
+Action AddReproduce(CLI::App& app);  // run.cpp: every experiment under experiments/
+
+}  // namespace cmglab::cli

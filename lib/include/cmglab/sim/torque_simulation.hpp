@@ -1,0 +1,69 @@
+// Torque-generation simulation (paper §4.2): integrate γ under a steering law for a commanded
+// torque history with explicit Euler, eq. (24): γ_{k+1} = γ_k + Δt γ̇_k.
+//
+// Torque error (NOTES.md §5): e_k = ‖F(γ_{k+1}) γ̇_k − u^c(t_k)‖ — the torque the commanded
+// rates actually give at the updated angles (eq. 7 makes F(γ_k)γ̇_k = u^c exactly).
+#pragma once
+
+#include <functional>
+#include <vector>
+
+#include "cmglab/steering/law.hpp"
+
+namespace cmglab {
+
+// u_k(t) = a_k sin(ω_k t + φ_k); the paper's profile is a = 1, ω = (1, √5, √3), φ = (1, −1, 0).
+struct SinusoidTorque {
+  Vec3 amplitude{1, 1, 1};
+  Vec3 frequency{1, std::sqrt(5.0), std::sqrt(3.0)};
+  Vec3 phase{1, -1, 0};
+  Vec3 operator()(double t) const {
+    return amplitude.cwiseProduct(
+        (frequency * t + phase).unaryExpr([](double x) { return std::sin(x); }));
+  }
+};
+
+struct TorqueRunOptions {
+  double dt = 0.001;       // Δt of eq. (24), as the paper
+  double duration = 40.0;  // NOTES.md §5: the paper's Fig. 3(c)–(d) behaviour needs t > 30 s
+  int sample_stride = 10;  // record every k-th step (0.01 s at Δt = 0.001)
+  bool record = true;      // keep samples (off for Monte Carlo)
+};
+
+struct TorqueSample {
+  double t;
+  Eigen::VectorXd gamma, rates;
+  Vec3 uc;
+  double torque_error, condition_number, index_value;
+};
+
+// Per-run statistics over every step (not only the samples).
+struct TorqueRunStats {
+  long steps = 0;
+  double max_torque_error = 0, rms_torque_error = 0;
+  double max_condition_number = 0, mean_condition_number = 0;
+  double max_rate_norm = 0;
+  double min_sigma3 = 0;
+  double max_index_value = 0;
+  long b_indefinite_steps = 0, b_modified_steps = 0, fallback_steps = 0, limited_steps = 0,
+       rate_limited_steps = 0, singular_steps = 0;
+  long nonfinite_steps = 0;  // steps whose index value or κ was +∞ (reported, not averaged)
+  Eigen::VectorXd final_gamma;
+  double seconds = 0;  // wall time of the loop (not bit-reproducible)
+};
+
+struct TorqueRunResult {
+  TorqueRunStats stats;
+  std::vector<TorqueSample> samples;
+  std::vector<double> torque_error;      // every step (for claims); filled when record is set
+  std::vector<double> condition_number;  // every step; filled when record is set
+  std::vector<double> index_value;       // every step; filled when record is set
+};
+
+template <int N>
+TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<N>& model,
+                                    const VecN<N>& gamma0,
+                                    const std::function<Vec3(double)>& torque,
+                                    const TorqueRunOptions& options);
+
+}  // namespace cmglab

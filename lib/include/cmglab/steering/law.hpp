@@ -1,0 +1,138 @@
+// Steering laws: commanded torque u (normalised by I_wh Ω, eq. 6 sign convention) → gimbal rates.
+//
+// One interface for all laws, picked by name at run time through MakeSteeringLaw:
+//   pinv  Moore–Penrose γ̇ = Fᵀ(FFᵀ)⁻¹u (no null motion)
+//   lee   Lee et al., paper eq. (7), with index V1–V7, c, W, ρ and the limiter of eq. (22)
+//   sr    singularity-robust inverse   γ̇ = Fᵀ(FFᵀ + λI)⁻¹u, λ = λ0 exp(−μ det FFᵀ)
+//   gsr   generalized SR inverse (Wie, Bailey & Heiberg 2001) γ̇ = Fᵀ(FFᵀ + λE(t))⁻¹u
+//   sda   singular direction avoidance (Ford & Hall 2000)
+//   lg    local-gradient null motion on det(FFᵀ)
+//
+//   cmglab::LawOptions o;  o.law = "lee";  o.index = cmglab::IndexId::kV3;
+//   auto law = cmglab::MakeSteeringLaw<4>(o);
+//   cmglab::SteerWorkspace<4> ws;  cmglab::SteerResult<4> r;
+//   law->Compute(model, gamma, u, t, &ws, &r);   // r.rates, r.torque, r.diagnostics
+//
+// A law never returns a non-finite rate: when an intermediate is singular or non-finite (F B⁻¹Fᵀ
+// singular, FFᵀ singular for pinv/lg) the step falls back to the SVD pseudo-inverse (finite at
+// singular states) and diagnostics.fallback says so.
+#pragma once
+
+#include <functional>
+#include <memory>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "cmglab/indices/index.hpp"
+
+namespace cmglab {
+
+struct LawOptions {
+  std::string law = "pinv";
+  // Index of `lee` (and the index whose value every law reports).
+  IndexId index = IndexId::kV3;
+  // `lee` uses the paper's Hessian approximation by default, as the paper's figures did.
+  HessianMode hessian = HessianMode::kPaper;
+  double c = 0.001;  // eq. (8) look-ahead c
+  double rho = 1.0;  // null-motion gain ρ of eq. (7)
+  // W of eq. (8); empty means the identity.
+  Eigen::MatrixXd W;
+  double limiter_threshold = 0.0;  // Th of eq. (22); 0 = off
+  // Remedy for an indefinite B = W + cB̂: floor B's eigenvalues at b_floor (B := V max(Λ, b_floor) Vᵀ).
+  // Off by default, so that the paper's cases run the law as written (indefinite steps counted).
+  bool b_eigenvalue_floor = false;
+  double b_floor = 0.1;
+  // Singularity-robust parameters (NOTES.md §6): λ = λ0 exp(−μ det FFᵀ), for sr, gsr, sda.
+  double lambda0 = 0.01;
+  double mu = 10.0;
+  // gsr dither ε_i = ε0 sin(ω_ε t + φ_i).
+  double dither_amplitude = 0.01;
+  double dither_frequency = std::numbers::pi / 2;
+  Eigen::Vector3d dither_phase{0.0, std::numbers::pi / 2, std::numbers::pi};
+  double lg_gain = 1.0;  // k of the local-gradient law
+  // Gimbal-rate limit |γ̇_i| ≤ rate_limit by scaling the whole vector; 0 = off.
+  double rate_limit = 0.0;
+  // Solver back-end for `lee`: "analytic" (eq. 7) or one registered by solvers/ (eq. 8).
+  std::string backend = "analytic";
+
+  // Checks ranges (c > 0, ρ ≥ 0, …); on failure writes the reason and returns false.
+  bool IsValid(std::string* error) const;
+};
+
+struct SteerDiagnostics {
+  bool b_indefinite = false;       // B = W + cB̂ had an eigenvalue ≤ 0 (lee)
+  bool b_modified = false;         // the eigenvalue floor changed B (lee, remedy on)
+  double epsilon = 1.0;            // limiter ε of eq. (22)
+  double sr_lambda = 0.0;          // λ of sr/gsr/sda
+  bool fallback = false;           // the SVD pseudo-inverse replaced the law this step
+  bool rate_limited = false;       // the rate limit scaled the rates
+  bool singular = false;           // FFᵀ singular to floating-point resolution
+};
+
+template <int N>
+struct SteerResult {
+  VecN<N> rates;           // γ̇
+  Vec3 torque;             // F γ̇ at the current γ
+  double index_value = 0;  // V of LawOptions::index at γ
+  double condition_number = 0;
+  SteerDiagnostics diagnostics;
+};
+
+// Per-step scratch, sized on first use; the 4-CMG path allocates nothing per step.
+template <int N>
+struct SteerWorkspace {
+  IndexWorkspace<N> index;
+  IndexResult<N> index_result;
+  MatN<N> B, Binv;
+  Eigen::Matrix<double, N, 3> Y;
+  VecN<N> Bn;
+};
+
+template <int N>
+class SteeringLaw {
+ public:
+  explicit SteeringLaw(LawOptions options) : options_(std::move(options)) {}
+  virtual ~SteeringLaw() = default;
+  const LawOptions& options() const { return options_; }
+
+  // Rates at γ for torque u at time t. Fills every field of *out, including index value and
+  // condition number. Throws std::invalid_argument for a wrong number of angles or non-finite
+  // inputs.
+  void Compute(const ArrayModel<N>& model, const VecN<N>& gamma, const Vec3& u, double t,
+               SteerWorkspace<N>* ws, SteerResult<N>* out) const;
+
+ protected:
+  // The law proper: ws->index.kin holds H, F, A at γ. Sets out->rates and diagnostics; may set
+  // out->index_value (if it evaluated the index) and return true, else the caller evaluates it.
+  virtual bool Rates(const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const = 0;
+
+  LawOptions options_;
+};
+
+// The registry. Throws std::invalid_argument for an unknown law or back-end (saying which
+// back-ends were compiled in) or invalid options.
+template <int N>
+std::unique_ptr<SteeringLaw<N>> MakeSteeringLaw(const LawOptions& options);
+
+std::vector<std::string> SteeringLawNames();
+
+// Back-ends for `lee` that solve eq. (8) numerically register themselves here (solvers/ calls
+// RegisterSteeringBackend at start-up; the core knows none of them).
+struct SteeringBackend {
+  std::string name;
+  std::function<std::unique_ptr<SteeringLaw<4>>(const LawOptions&)> make4;
+  std::function<std::unique_ptr<SteeringLaw<kDynamic>>(const LawOptions&)> make_dynamic;
+};
+void RegisterSteeringBackend(SteeringBackend backend);
+std::vector<std::string> SteeringBackendNames();  // "analytic" first
+
+// Helpers shared by the laws (lib/src/steering/common.cpp).
+// SVD pseudo-inverse rates γ̇ = F⁺u, finite at singular F (singular values ≤ 1e-9 σ1 dropped).
+template <int N>
+VecN<N> PseudoInverseRates(const Mat3N<N>& F, const Vec3& u);
+// Scales γ̇ so that max |γ̇_i| ≤ limit (limit ≤ 0: no-op). Returns whether it scaled.
+template <int N>
+bool ApplyRateLimit(double limit, VecN<N>* rates);
+
+}  // namespace cmglab

@@ -1,0 +1,85 @@
+#include "cmglab/sim/torque_simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+namespace cmglab {
+
+template <int N>
+TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<N>& model,
+                                    const VecN<N>& gamma0,
+                                    const std::function<Vec3(double)>& torque,
+                                    const TorqueRunOptions& o) {
+  TorqueRunResult res;
+  TorqueRunStats& s = res.stats;
+  const long steps = std::lround(o.duration / o.dt);
+  SteerWorkspace<N> ws;
+  SteerResult<N> r;
+  Kinematics<N> next;
+  VecN<N> gamma = gamma0;
+  double sum_sq = 0, sum_cond = 0;
+  long finite_cond = 0;
+  s.min_sigma3 = std::numeric_limits<double>::infinity();
+  s.max_index_value = -std::numeric_limits<double>::infinity();
+  if (o.record) {
+    res.torque_error.reserve(steps);
+    res.condition_number.reserve(steps);
+    res.index_value.reserve(steps);
+  }
+  const auto start = std::chrono::steady_clock::now();
+  for (long k = 0; k < steps; ++k) {
+    const double t = k * o.dt;
+    const Vec3 uc = torque(t);
+    law.Compute(model, gamma, uc, t, &ws, &r);
+    const VecN<N> gamma_next = gamma + o.dt * r.rates;
+    ComputeKinematics(model, gamma_next, &next);
+    const double err = (next.F * r.rates - uc).norm();
+    const double cond = r.condition_number;
+    sum_sq += err * err;
+    s.max_torque_error = std::max(s.max_torque_error, err);
+    if (std::isfinite(cond)) {
+      s.max_condition_number = std::max(s.max_condition_number, cond);
+      sum_cond += cond;
+      ++finite_cond;
+    } else {
+      ++s.nonfinite_steps;
+    }
+    if (std::isfinite(r.index_value)) s.max_index_value = std::max(s.max_index_value, r.index_value);
+    s.max_rate_norm = std::max(s.max_rate_norm, r.rates.norm());
+    s.min_sigma3 = std::min(s.min_sigma3, ws.index_result.singular_values[2]);
+    const SteerDiagnostics& d = r.diagnostics;
+    s.b_indefinite_steps += d.b_indefinite;
+    s.b_modified_steps += d.b_modified;
+    s.fallback_steps += d.fallback;
+    s.limited_steps += d.epsilon < 1.0;
+    s.rate_limited_steps += d.rate_limited;
+    s.singular_steps += d.singular;
+    if (o.record) {
+      res.torque_error.push_back(err);
+      res.condition_number.push_back(cond);
+      res.index_value.push_back(r.index_value);
+      if (k % o.sample_stride == 0)
+        res.samples.push_back({t, gamma, r.rates, uc, err, cond, r.index_value});
+    }
+    gamma = gamma_next;
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.steps = steps;
+  s.rms_torque_error = steps ? std::sqrt(sum_sq / steps) : 0;
+  s.mean_condition_number = finite_cond ? sum_cond / finite_cond : 0;
+  if (!std::isfinite(s.max_index_value)) s.max_index_value = 0;
+  s.final_gamma = gamma;
+  return res;
+}
+
+template TorqueRunResult RunTorqueGeneration<4>(const SteeringLaw<4>&, const ArrayModel<4>&,
+                                                const VecN<4>&, const std::function<Vec3(double)>&,
+                                                const TorqueRunOptions&);
+template TorqueRunResult RunTorqueGeneration<kDynamic>(const SteeringLaw<kDynamic>&,
+                                                       const ArrayModel<kDynamic>&,
+                                                       const VecN<kDynamic>&,
+                                                       const std::function<Vec3(double)>&,
+                                                       const TorqueRunOptions&);
+
+}  // namespace cmglab

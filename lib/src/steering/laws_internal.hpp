@@ -1,0 +1,29 @@
+// Factories of the built-in laws (one file each), used by the registry in law.cpp.
+#pragma once
+
+#include "cmglab/steering/law.hpp"
+
+namespace cmglab::internal {
+
+#define CMGLAB_DECLARE_LAW(fn)                                                   \
+  template <int N>                                                               \
+  std::unique_ptr<SteeringLaw<N>> fn(const LawOptions& options);                 \
+  extern template std::unique_ptr<SteeringLaw<4>> fn<4>(const LawOptions&);      \
+  extern template std::unique_ptr<SteeringLaw<kDynamic>> fn<kDynamic>(const LawOptions&);
+
+#define CMGLAB_INSTANTIATE_LAW(fn)                                        \
+  template std::unique_ptr<SteeringLaw<4>> fn<4>(const LawOptions&);      \
+  template std::unique_ptr<SteeringLaw<kDynamic>> fn<kDynamic>(const LawOptions&);
+
+CMGLAB_DECLARE_LAW(MakePinvLaw)  // pinv.cpp
+CMGLAB_DECLARE_LAW(MakeLeeLaw)   // lee.cpp
+CMGLAB_DECLARE_LAW(MakeSrLaw)    // sr.cpp (sr)
+CMGLAB_DECLARE_LAW(MakeGsrLaw)   // sr.cpp (gsr)
+CMGLAB_DECLARE_LAW(MakeSdaLaw)   // sda.cpp
+CMGLAB_DECLARE_LAW(MakeLgLaw)    // lg.cpp
+
+// Solves A x = b for the symmetric 3×3 A; returns false if A is singular to working precision
+// (reciprocal condition below 1e-14) or the result is not finite.
+bool SolveSymmetric3(const Mat3& A, const Vec3& b, Vec3* x);
+
+}  // namespace cmglab::internal

@@ -1,0 +1,86 @@
+// lee: the analytic steering law of Lee et al., paper eqs. (7) and (9):
+//   γ̇ = T u + ρ S n,  n = ∂V/∂γ,  T = B⁻¹Fᵀ(FB⁻¹Fᵀ)⁻¹,  S = (TF − I)B⁻¹,  B = W + cB̂,
+// with B̂ = ∂²V/∂γ² (exact or paper mode) and, optionally, the limiter of eq. (22) on n and B̂.
+// Computed as γ̇ = Y (FY)⁻¹ (u + ρ F B⁻¹n) − ρ B⁻¹n with Y = B⁻¹Fᵀ, which is T u + ρ S n.
+//
+// Eq. (7) solves the quadratic model of eq. (8) only while B is positive definite. B is checked
+// every step (Cholesky); an indefinite B is counted (diagnostics.b_indefinite) and, by default,
+// used as the paper did (LDLᵀ solve). With b_eigenvalue_floor the remedy replaces B by
+// V max(Λ, b_floor) Vᵀ, which restores a minimiser of the (modified) model.
+#include <Eigen/Cholesky>
+#include <Eigen/Eigenvalues>
+
+#include "laws_internal.hpp"
+
+namespace cmglab::internal {
+
+template <int N>
+class LeeLaw final : public SteeringLaw<N> {
+ public:
+  using SteeringLaw<N>::SteeringLaw;
+
+ protected:
+  bool Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {
+    const LawOptions& o = this->options_;
+    const auto& k = ws->index.kin;
+    const int n = static_cast<int>(k.F.cols());
+    IndexResult<N>& ir = ws->index_result;
+    EvaluateIndexOnKinematics<N>(o.index, {o.hessian, o.limiter_threshold}, Order::kHessian,
+                                 &ws->index, &ir);
+    out->index_value = ir.value;
+    out->diagnostics.epsilon = ir.epsilon;
+    if (o.W.size() > 0) {
+      if (o.W.rows() != n) {
+        throw std::invalid_argument("W is " + std::to_string(o.W.rows()) + "x" +
+                                    std::to_string(o.W.cols()) + ", expected " +
+                                    std::to_string(n) + "x" + std::to_string(n));
+      }
+      ws->B = o.W;
+    } else {
+      ws->B.setIdentity(n, n);
+    }
+    ws->B.noalias() += o.c * ir.hessian;
+    if (!ws->B.allFinite() || !ir.gradient.allFinite()) {
+      out->rates.setConstant(n, std::numeric_limits<double>::quiet_NaN());  // → fallback
+      return true;
+    }
+    Eigen::LLT<MatN<N>> llt(ws->B);
+    if (llt.info() == Eigen::Success) {
+      ws->Y = llt.solve(k.F.transpose());
+      ws->Bn = llt.solve(ir.gradient);
+    } else {
+      out->diagnostics.b_indefinite = true;
+      if (o.b_eigenvalue_floor) {
+        Eigen::SelfAdjointEigenSolver<MatN<N>> es(ws->B);
+        const auto& V = es.eigenvectors();
+        const VecN<N> inv = es.eigenvalues().cwiseMax(o.b_floor).cwiseInverse();
+        ws->Binv.noalias() = V * inv.asDiagonal() * V.transpose();
+        out->diagnostics.b_modified = true;
+        ws->Y.noalias() = ws->Binv * k.F.transpose();
+        ws->Bn.noalias() = ws->Binv * ir.gradient;
+      } else {
+        Eigen::LDLT<MatN<N>> ldlt(ws->B);
+        ws->Y = ldlt.solve(k.F.transpose());
+        ws->Bn = ldlt.solve(ir.gradient);
+      }
+    }
+    const Mat3 M = k.F * ws->Y;
+    const Vec3 rhs = u + o.rho * (k.F * ws->Bn);
+    Vec3 v;
+    if (!SolveSymmetric3(M, rhs, &v)) {
+      out->rates.setConstant(n, std::numeric_limits<double>::quiet_NaN());  // → fallback
+      return true;
+    }
+    out->rates.noalias() = ws->Y * v;
+    out->rates.noalias() -= o.rho * ws->Bn;
+    return true;
+  }
+};
+
+template <int N>
+std::unique_ptr<SteeringLaw<N>> MakeLeeLaw(const LawOptions& o) {
+  return std::make_unique<LeeLaw<N>>(o);
+}
+CMGLAB_INSTANTIATE_LAW(MakeLeeLaw)
+
+}  // namespace cmglab::internal

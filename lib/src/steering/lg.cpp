@@ -1,0 +1,41 @@
+// lg: local-gradient null motion on m = det(FFᵀ) (NOTES.md §6):
+//   γ̇ = F⁺u + k (I − F⁺F) ∇m,  F⁺ = Fᵀ(FFᵀ)⁻¹,  ∇m_i = −2 f_iᵀ adj(A) h_i  (k > 0 increases m).
+// At a singular FFᵀ the step falls back to the SVD pseudo-inverse (no null motion), counted.
+#include "laws_internal.hpp"
+
+namespace cmglab::internal {
+
+template <int N>
+class LgLaw final : public SteeringLaw<N> {
+ public:
+  using SteeringLaw<N>::SteeringLaw;
+
+ protected:
+  bool Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {
+    const LawOptions& o = this->options_;
+    const auto& k = ws->index.kin;
+    IndexResult<N>& ir = ws->index_result;
+    // ∇V5 = f_iᵀ adj(A) h_i and m = −2 V5.
+    EvaluateIndexOnKinematics<N>(IndexId::kV5, {}, Order::kGradient, &ws->index, &ir);
+    ws->Bn = -2.0 * ir.gradient;  // ∇m
+    const Vec3 rhs = u - o.lg_gain * (k.F * ws->Bn);
+    Vec3 w;
+    if (!SolveSymmetric3(k.A, rhs, &w)) {
+      out->rates = PseudoInverseRates<N>(k.F, u);
+      out->diagnostics.fallback = true;
+      return false;
+    }
+    // F⁺u + k(∇m − F⁺F∇m) = Fᵀ A⁻¹ (u − k F∇m) + k ∇m
+    out->rates.noalias() = k.F.transpose() * w;
+    out->rates.noalias() += o.lg_gain * ws->Bn;
+    return false;
+  }
+};
+
+template <int N>
+std::unique_ptr<SteeringLaw<N>> MakeLgLaw(const LawOptions& o) {
+  return std::make_unique<LgLaw<N>>(o);
+}
+CMGLAB_INSTANTIATE_LAW(MakeLgLaw)
+
+}  // namespace cmglab::internal

@@ -1,0 +1,24 @@
+# GoogleTest suite. One executable per test file; every TEST is registered with CTest.
+#
+# Adding a test file:
+#   cmglab_add_test(my_feature_test my_feature_test.cpp)
+#   cmglab_add_test(my_solver_test my_solver_test.cpp LIBS cmglab::some_backend)
+# Each test links cmglab::core and GTest::gtest_main and can include "test_util.hpp".
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+function(cmglab_add_test name)
+  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  target_link_libraries(${name} PRIVATE cmglab::core GTest::gtest_main ${ARG_LIBS})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  # Listing the tests runs the executable at build time; allow for slow sanitizer builds.
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)
+endfunction()
+
+cmglab_add_test(array_test array_test.cpp)
+cmglab_add_test(index_derivatives_test index_derivatives_test.cpp)
+cmglab_add_test(index_paper_mode_test index_paper_mode_test.cpp)
+cmglab_add_test(index_special_points_test index_special_points_test.cpp)
+cmglab_add_test(index_limiter_test index_limiter_test.cpp)
+cmglab_add_test(index_identities_test index_identities_test.cpp)
