@@ -2,6 +2,7 @@
 // configurations of every preset over several skew angles, plus the finite-difference utilities.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <tuple>
@@ -19,10 +20,21 @@ static_assert(9 * kConfigsPerCase >= 1000);
 
 // σ-based indices are not differentiable where two singular values coincide (NOTES §4): exclude
 // configurations whose smallest singular-value gap is below this. Such configurations have
-// measure zero (level repulsion makes P(gap < δ) ~ δ²), so at most a handful of exclusions is
-// allowed per case; the count is recorded as a test property.
+// measure zero (level repulsion makes P(gap < δ) ~ δ²), so at most one exclusion is allowed per
+// case; the count is recorded as a test property.
 constexpr double kRepeatedGap = 1e-6;
 constexpr int kMaxExcludedPerCase = 1;
+
+// Every configuration is checked against central differences of the independent reference
+// (RefIndexFirstOrder: JacobiSVD of F) with the library's step rule h = 1e-5·clamp(σ3, 1e-3, 1).
+// It is also checked with the library's CheckIndexDerivatives, except when σ3 < kCheckerSigma:
+// there the library's values carry noise ≈ ε·λ1/λ3 relative (σ3 and det A come from A = F Fᵀ,
+// which squares the conditioning), and the checker's σ-scaled step turns that noise into errors
+// above its 1e-6 tolerance even for correct derivatives (index_special_points_test.cpp,
+// GenericNearSingular, shows this; it is reported as a library issue). Such draws are rare
+// (σ3 < 0.02 in ≈1% of random configurations) and counted.
+constexpr double kCheckerSigma = 0.02;
+constexpr double kTolerance = 1e-6;  // the checker's default
 
 using Param = std::tuple<IndexId, ArrayCase>;
 
@@ -58,16 +70,30 @@ class IndexDerivativesTest : public ::testing::TestWithParam<Param> {
 
 TEST_P(IndexDerivativesTest, ExactGradientAndHessianMatchFiniteDifferences) {
   const IndexOptions exact{HessianMode::kExact, 0.0};
-  int checked = 0, excluded = 0;
+  int checked = 0, excluded = 0, near_singular = 0;
   for (int s = 0; s < kConfigsPerCase; ++s) {
     Eigen::VectorXd g;
     if (!Draw(&g, &excluded)) continue;
-    const DerivativeCheckReport rep = CheckIndexDerivatives(id_, exact, array_, g);
-    EXPECT_TRUE(rep.ok) << rep.message;
-    EXPECT_LE(RelError(rep.hessian, rep.hessian.transpose()), 1e-12)
-        << "Hessian not symmetric: " << rep.message;
+    const RefKinematics k = RotatedKinematics(array_, g);
+    const double sigma3 = Svd(k.F).sigma[2];
+    const IndexResult<kDynamic> r = Evaluate(id_, exact, array_, g);
+    const double h = 1e-5 * std::clamp(sigma3, 1e-3, 1.0);
+    const RefFiniteDifferences fd = RefCentralDifferences(id_, array_, g, h);
+    const std::string at = ToString(id_) + " at gamma = " + Vec(g) +
+                           ", sigma3 = " + std::to_string(sigma3);
+    EXPECT_LE(RelError(r.gradient, fd.gradient), kTolerance) << "vs FD gradient, " << at;
+    EXPECT_LE(RelError(r.hessian, fd.hessian), kTolerance) << "vs FD Hessian, " << at;
+    EXPECT_LE(RelError(r.hessian, r.hessian.transpose()), 1e-12) << "Hessian not symmetric, " << at;
+    if (sigma3 >= kCheckerSigma) {
+      const DerivativeCheckReport rep = CheckIndexDerivatives(id_, exact, array_, g);
+      EXPECT_TRUE(rep.ok) << rep.message;
+    } else {
+      ++near_singular;
+    }
     ++checked;
   }
+  RecordProperty("checker_skipped_near_singular", near_singular);
+  EXPECT_LE(near_singular, kConfigsPerCase / 20) << "unexpectedly many near-singular draws";
   Finish(checked, excluded);
 }
 
@@ -79,10 +105,17 @@ TEST_P(IndexDerivativesTest, PaperModeGradientMatchesFiniteDifferencesAndExactMo
   for (int s = 0; s < kConfigsPerCase; ++s) {
     Eigen::VectorXd g;
     if (!Draw(&g, &excluded)) continue;
-    const DerivativeCheckReport rep = CheckIndexDerivatives(id_, paper, array_, g);
-    EXPECT_LE(rep.gradient_error, FiniteDifferenceOptions{}.tolerance) << rep.message;
+    const RefKinematics k = RotatedKinematics(array_, g);
+    const double sigma3 = Svd(k.F).sigma[2];
+    const double h = 1e-5 * std::clamp(sigma3, 1e-3, 1.0);
+    const RefFiniteDifferences fd = RefCentralDifferences(id_, array_, g, h);
+    if (sigma3 >= kCheckerSigma) {  // see kCheckerSigma
+      const DerivativeCheckReport rep = CheckIndexDerivatives(id_, paper, array_, g);
+      EXPECT_LE(rep.gradient_error, kTolerance) << rep.message;
+    }
     const IndexResult<kDynamic> rp = Evaluate(id_, paper, array_, g);
     const IndexResult<kDynamic> re = Evaluate(id_, exact, array_, g);
+    EXPECT_LE(RelError(rp.gradient, fd.gradient), kTolerance) << "vs FD gradient at " << Vec(g);
     EXPECT_EQ(rp.value, re.value) << "value depends on the Hessian mode at " << Vec(g);
     // Same formulas in both modes ("the gradient is the same in both"); allow rounding only.
     EXPECT_LE(RelError(rp.gradient, re.gradient), 1e-14) << "gradient differs by mode at " << Vec(g);

@@ -198,6 +198,90 @@ inline double IndexFromSvd(IndexId id, const Eigen::Vector3d& s, const Eigen::Ma
   return NAN;
 }
 
+// Value and gradient of an index from the SVD of F (JacobiSVD, no squaring into A = F Fᵀ) and the
+// first-derivative formula (σ_k),i = −y_ik x_kᵀ h_i of the appendix; for V3, V5, V7 the gradients
+// f_iᵀA⁻¹h_i, f_iᵀ adj(A) h_i, −2 f_iᵀ A h_i with A⁻¹, adj A assembled from X and Σ. Keeps relative
+// accuracy ≈ ε·σ1/σ3 near singularity. Not valid at repeated singular values (σ-based indices).
+struct RefFirstOrder {
+  double value = 0;
+  Eigen::VectorXd gradient;
+};
+inline RefFirstOrder RefIndexFirstOrder(IndexId id, const Eigen::Matrix3Xd& F,
+                                        const Eigen::Matrix3Xd& H) {
+  const RefSvd d = Svd(F);
+  const Eigen::Vector3d& s = d.sigma;
+  const int n = static_cast<int>(F.cols());
+  Eigen::MatrixXd ds(3, n);  // (σ_k),i
+  for (int k = 0; k < 3; ++k)
+    for (int i = 0; i < n; ++i) ds(k, i) = -d.Y(i, k) * d.X.col(k).dot(H.col(i));
+  const Eigen::VectorXd d1 = ds.row(0).transpose(), d3 = ds.row(2).transpose();
+  RefFirstOrder r;
+  r.gradient.resize(n);
+  auto quadratic = [&](const Eigen::Vector3d& w) {  // f_iᵀ X diag(w) Xᵀ h_i
+    const Eigen::Matrix3d M = d.X * w.asDiagonal() * d.X.transpose();
+    for (int i = 0; i < n; ++i) r.gradient[i] = F.col(i).dot(M * H.col(i));
+  };
+  const Eigen::Vector3d l = s.array().square();
+  switch (id) {
+    case IndexId::kV1:
+      r.value = s[0] / s[2];
+      r.gradient = d1 / s[2] - (s[0] / (s[2] * s[2])) * d3;
+      break;
+    case IndexId::kV2:
+      r.value = -std::log(s[2]);
+      r.gradient = -d3 / s[2];
+      break;
+    case IndexId::kV3:
+      r.value = -(std::log(s[0]) + std::log(s[1]) + std::log(s[2]));
+      quadratic(l.cwiseInverse());
+      break;
+    case IndexId::kV4:
+      r.value = -s[2];
+      r.gradient = -d3;
+      break;
+    case IndexId::kV5:
+      r.value = -0.5 * l.prod();
+      quadratic(Eigen::Vector3d(l[1] * l[2], l[0] * l[2], l[0] * l[1]));
+      break;
+    case IndexId::kV6:
+      r.value = 0.5 * (s[0] - s[2]) * (s[0] - s[2]);
+      r.gradient = (s[0] - s[2]) * (d1 - d3);
+      break;
+    case IndexId::kV7: {
+      const Eigen::MatrixXd C = F.transpose() * F;
+      r.value = 0.5 * C.squaredNorm();
+      quadratic(-2 * l);
+      break;
+    }
+  }
+  return r;
+}
+
+// Central differences (step h) of RefIndexFirstOrder's value and gradient at γ, on the array's
+// axes rotated independently of the library (RotatedKinematics).
+struct RefFiniteDifferences {
+  Eigen::VectorXd gradient;  // from values
+  Eigen::MatrixXd hessian;   // from reference gradients
+};
+inline RefFiniteDifferences RefCentralDifferences(IndexId id, const Array& a,
+                                                  const Eigen::VectorXd& g, double h) {
+  const int n = static_cast<int>(g.size());
+  RefFiniteDifferences r;
+  r.gradient.resize(n);
+  r.hessian.resize(n, n);
+  for (int i = 0; i < n; ++i) {
+    Eigen::VectorXd gp = g, gm = g;
+    gp[i] += h;
+    gm[i] -= h;
+    const RefKinematics kp = RotatedKinematics(a, gp), km = RotatedKinematics(a, gm);
+    const RefFirstOrder p = RefIndexFirstOrder(id, kp.F, kp.H);
+    const RefFirstOrder m = RefIndexFirstOrder(id, km.F, km.H);
+    r.gradient[i] = (p.value - m.value) / (2 * h);
+    r.hessian.col(i) = (p.gradient - m.gradient) / (2 * h);
+  }
+  return r;
+}
+
 // max |a − b| / max(1, max |b|), entrywise: the error measure of the library's checker.
 inline double RelError(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
   const double scale = std::max(1.0, b.cwiseAbs().maxCoeff());

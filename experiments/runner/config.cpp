@@ -187,7 +187,7 @@ const std::string& Config::file() const { return shared_->file; }
 
 namespace {
 struct Unused {
-  const toml::node* node;
+  toml::source_position pos;  // of the key itself
   std::string key;
 };
 void FindUnused(const toml::table& t, const std::string& path,
@@ -195,7 +195,7 @@ void FindUnused(const toml::table& t, const std::string& path,
   for (const auto& [k, v] : t) {
     const std::string full = path.empty() ? std::string(k.str()) : path + "." + std::string(k.str());
     if (!used.count(&v)) {
-      out->push_back({&v, full});
+      out->push_back({k.source().begin, full});
       continue;
     }
     if (const toml::table* sub = v.as_table()) FindUnused(*sub, full, used, out);
@@ -210,10 +210,11 @@ void Config::Finish() const {
   // Report the first one in file order (tables iterate in key order).
   auto first = unused.front();
   for (const auto& u : unused) {
-    const auto a = u.node->source().begin, b = first.node->source().begin;
-    if (a.line < b.line || (a.line == b.line && a.column < b.column)) first = u;
+    if (u.pos.line < first.pos.line || (u.pos.line == first.pos.line && u.pos.column < first.pos.column))
+      first = u;
   }
-  throw ConfigError(Loc(shared_->file, first.node) + ": unknown key '" + first.key + "'");
+  throw ConfigError(shared_->file + ":" + std::to_string(first.pos.line) + ":" +
+                    std::to_string(first.pos.column) + ": unknown key '" + first.key + "'");
 }
 
 }  // namespace cmglab

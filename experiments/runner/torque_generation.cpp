@@ -19,7 +19,32 @@ struct Settings {
   std::vector<std::pair<std::string, LawOptions>> cases;
   std::vector<std::string> skipped;
   std::vector<std::string> fig3, fig4;
+  double error_threshold = 0.1, condition_threshold = 10, ill_conditioned = 20;
 };
+
+// Per-step event counts for the paper's claims (over every step, not the samples).
+struct Events {
+  long excess_steps = 0;        // torque error > error_threshold
+  long excess_episodes = 0;     // maximal runs of consecutive such steps
+  long excess_ill_steps = 0;    // … of which the condition number was > ill_conditioned
+  double fraction_favourable = 0;  // steps with condition number < condition_threshold
+};
+
+Events CountEvents(const TorqueRunResult& r, const Settings& s) {
+  Events e;
+  bool in_episode = false;
+  long favourable = 0;
+  for (size_t k = 0; k < r.torque_error.size(); ++k) {
+    const bool excess = r.torque_error[k] > s.error_threshold;
+    e.excess_steps += excess;
+    e.excess_episodes += excess && !in_episode;
+    e.excess_ill_steps += excess && r.condition_number[k] > s.ill_conditioned;
+    in_episode = excess;
+    favourable += r.condition_number[k] < s.condition_threshold;
+  }
+  if (!r.torque_error.empty()) e.fraction_favourable = double(favourable) / r.torque_error.size();
+  return e;
+}
 
 Vec3 ToVec3(const std::vector<double>& v) { return Vec3(v[0], v[1], v[2]); }
 
@@ -51,6 +76,10 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
   const ConfigTable figs = root.Table("figures");
   s.fig3 = figs.Strings("fig3", std::vector<std::string>{"pinv", "lee-V1", "lee-V2", "lee-V3"});
   s.fig4 = figs.Strings("fig4", std::vector<std::string>{"lee-V2-th0.1", "lee-V3-th0.1"});
+  const ConfigTable sum = root.Table("summary");
+  s.error_threshold = sum.Number("error_threshold", 0.1, Range::Positive());
+  s.condition_threshold = sum.Number("condition_threshold", 10.0, Range::Positive());
+  s.ill_conditioned = sum.Number("ill_conditioned", 20.0, Range::Positive());
   cfg.Finish();
   if (ctx.quick) s.run.duration = std::min(s.run.duration, 2.0);
   return s;
@@ -85,7 +114,9 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
                                          "max_rate_norm", "min_sigma3", "max_index_value"};
   for (int i = 1; i <= n; ++i) sum_header.push_back("final_gamma" + std::to_string(i));
   for (const char* h : {"b_indefinite_steps", "b_modified_steps", "limited_steps",
-                        "fallback_steps", "infinite_steps", "steps", "ns_per_step"})
+                        "fallback_steps", "infinite_steps", "steps", "excess_error_steps",
+                        "excess_error_episodes", "excess_error_ill_conditioned_steps",
+                        "fraction_favourable", "ns_per_step"})
     sum_header.push_back(h);
   CsvWriter summary(sum_header);
   std::vector<std::vector<std::string>> md;
@@ -121,6 +152,10 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
     for (long v : {st.b_indefinite_steps, st.b_modified_steps, st.limited_steps, st.fallback_steps,
                    st.nonfinite_steps, st.steps})
       cells.push_back(std::to_string(v));
+    const Events ev = CountEvents(r, s);
+    for (long v : {ev.excess_steps, ev.excess_episodes, ev.excess_ill_steps})
+      cells.push_back(std::to_string(v));
+    cells.push_back(FormatNumber(ev.fraction_favourable));
     cells.push_back(FormatNumber(std::round(ns)));
     summary.RowMixed(cells);
     md.push_back(cells);
@@ -138,7 +173,11 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
       << s.run.duration << " s, u^c = a sin(w t + phi). Torque error e_k = |F(gamma_{k+1}) "
          "rate_k - u^c(t_k)|; statistics over every step. Case names: "
          "law[-index][-exact][-th<Th>][-floor][-rl<rate>][-<backend>]; lee cases without -exact "
-         "use the paper's Hessian approximation. ns_per_step is wall time on the machine that "
+         "use the paper's Hessian approximation. excess_error_*: steps (and episodes of consecutive "
+         "steps) with torque error > "
+      << s.error_threshold << ", and of those the steps with condition number > " << s.ill_conditioned
+      << "; fraction_favourable: steps with condition number < " << s.condition_threshold
+      << ". ns_per_step is wall time on the machine that "
          "ran it (not reproducible bit for bit; everything else is).\n\n"
       << MarkdownTable(sum_header, md);
   if (!s.skipped.empty()) {
