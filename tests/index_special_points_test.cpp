@@ -321,25 +321,50 @@ INSTANTIATE_TEST_SUITE_P(
              (std::get<3>(info.param) > 0 ? "_limited" : "_unlimited");
     });
 
-class ExactSingularityV3LimitedTest : public ::testing::TestWithParam<int> {};
+// Limited V3 in the adjugate form at (near-)singular states with |A| < Th = 0.1.
+struct V3LimitedPoint {
+  std::string name;
+  Eigen::VectorXd gamma;
+  bool exact;  // exactly singular
+};
 
-TEST_P(ExactSingularityV3LimitedTest, EqualsAdjugateNumeratorsOverThreshold) {
+std::vector<V3LimitedPoint> V3LimitedPoints() {
+  std::vector<V3LimitedPoint> v;
+  std::mt19937_64 rng(Seed("v3-limited"));
+  for (int p = 0; p < 2; ++p) {
+    const auto& d = kSingularDeg[p];
+    const Eigen::VectorXd s = Deg({d[0], d[1], d[2], d[3]});
+    v.push_back({PointName(p), s, true});
+    v.push_back({PointName(p) + "_perturbed_1e_3", s + 1e-3 * RandomUnit(rng, 4), false});
+    v.push_back({PointName(p) + "_perturbed_1e_1", s + 1e-1 * RandomUnit(rng, 4), false});
+  }
+  v.push_back({"I1", Deg({0, -85, 0, 95}), false});
+  return v;
+}
+
+class V3LimitedTest : public ::testing::TestWithParam<V3LimitedPoint> {};
+
+TEST_P(V3LimitedTest, EqualsAdjugateNumeratorsOverThreshold) {
   // Corrected eq. (21): with Â = adj A (finite at |A| = 0) the limited derivatives of eq. (22) are
   //   ε V3,i = f_iᵀÂh_i / Th,
   //   ε² V3,ii = [(f_iᵀÂf_i − |A|)(h_iᵀÂh_i + |A|) + |A|² + (f_iᵀÂh_i)²] / Th²,
   //   ε² V3,ij = [(f_iᵀÂf_j)(h_jᵀÂh_i) + (f_iᵀÂh_j)(f_jᵀÂh_i)] / Th².
   // Â from the printed F as the matrix of cross products of A's columns (adj A = [a2×a3, a3×a1,
-  // a1×a2]ᵀ), independent of the library's cofactor code.
-  const auto& d = kSingularDeg[GetParam()];
-  const Eigen::VectorXd g = Deg({d[0], d[1], d[2], d[3]});
+  // a1×a2]ᵀ for symmetric A), independent of the library's cofactor code.
+  //
+  // At an exact singularity every f_i is orthogonal to the singular direction u and Â = λ1λ2 uuᵀ,
+  // so all numerators vanish (ε∇V3 = −∇|A|/(2Th) and |A| ≥ 0 is at a minimum): the library must
+  // return 0 there, not 0·(huge). The perturbed states have nonzero numerators.
+  const V3LimitedPoint& pt = GetParam();
   const double th = 0.1;
-  const PrintedPyramid p = PrintedPyramid4(kPaperSkew, g);
+  const PrintedPyramid p = PrintedPyramid4(kPaperSkew, pt.gamma);
   const Eigen::Matrix3d A = p.F * p.F.transpose();
   Eigen::Matrix3d adj;
   adj.row(0) = A.col(1).cross(A.col(2)).transpose();
   adj.row(1) = A.col(2).cross(A.col(0)).transpose();
   adj.row(2) = A.col(0).cross(A.col(1)).transpose();
   const double det = std::max(0.0, A.col(0).dot(A.col(1).cross(A.col(2))));
+  ASSERT_LT(det, th) << "not limited";
   Eigen::Vector4d grad;
   Eigen::Matrix4d hess;
   for (int i = 0; i < 4; ++i) {
@@ -347,26 +372,30 @@ TEST_P(ExactSingularityV3LimitedTest, EqualsAdjugateNumeratorsOverThreshold) {
     grad[i] = fi.dot(adj * hi) / th;
     for (int j = 0; j < 4; ++j) {
       const Eigen::Vector3d fj = p.F.col(j), hj = p.H.col(j);
-      hess(i, j) = i == j ? ((fi.dot(adj * fi) - det) * (hi.dot(adj * hi) + det) + det * det +
-                             std::pow(fi.dot(adj * hi), 2)) /
-                                (th * th)
-                          : (fi.dot(adj * fj) * hj.dot(adj * hi) + fi.dot(adj * hj) * fj.dot(adj * hi)) /
-                                (th * th);
+      hess(i, j) =
+          i == j ? ((fi.dot(adj * fi) - det) * (hi.dot(adj * hi) + det) + det * det +
+                    std::pow(fi.dot(adj * hi), 2)) /
+                       (th * th)
+                 : (fi.dot(adj * fj) * hj.dot(adj * hi) + fi.dot(adj * hj) * fj.dot(adj * hi)) /
+                       (th * th);
     }
   }
-  ASSERT_GT(grad.cwiseAbs().maxCoeff() + hess.cwiseAbs().maxCoeff(), 1e-3)
-      << "degenerate reference: nothing to compare";
+  if (pt.exact) {
+    EXPECT_LE(grad.cwiseAbs().maxCoeff() + hess.cwiseAbs().maxCoeff(), 1e-14);
+  } else {
+    ASSERT_GT(grad.cwiseAbs().maxCoeff(), 1e-4) << "degenerate reference: nothing to compare";
+  }
   for (HessianMode mode : {HessianMode::kExact, HessianMode::kPaper}) {
-    const IndexResult<kDynamic> r = Evaluate(IndexId::kV3, {mode, th}, Pyramid(), g);
-    EXPECT_TRUE(std::isinf(r.value) && r.value > 0);
-    EXPECT_LT(r.epsilon, 1e-12) << "epsilon = |A|/Th must vanish";
+    const IndexResult<kDynamic> r = Evaluate(IndexId::kV3, {mode, th}, Pyramid(), pt.gamma);
+    EXPECT_EQ(std::isinf(r.value), pt.exact) << "value " << r.value;
+    EXPECT_NEAR(r.epsilon, det / th, 1e-12) << "epsilon = |A|/Th";
     EXPECT_LE(RelError(r.gradient, grad), 1e-12) << Vec(r.gradient) << " vs " << Vec(grad);
     EXPECT_LE(RelError(r.hessian, hess), 1e-12) << "\n" << r.hessian << "\nvs\n" << hess;
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Pyramid4, ExactSingularityV3LimitedTest, ::testing::Values(0, 1),
-                         [](const auto& info) { return PointName(info.param); });
+INSTANTIATE_TEST_SUITE_P(Pyramid4, V3LimitedTest, ::testing::ValuesIn(V3LimitedPoints()),
+                         [](const auto& info) { return info.param.name; });
 
 // ==== (c) Near-singular states ===============================================================
 

@@ -11,6 +11,19 @@ int main(int argc, char** argv) {
   CLI::App app{"cmglab: steering laws and singularity indices of control moment gyros"};
   app.require_subcommand(1);
   std::vector<Action> actions = {AddEval(app), AddSteer(app), AddRun(app), AddReproduce(app)};
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+      found = found || sub->get_name() == argv[1];
+    }
+    if (!found) {
+      std::cerr << "cmglab: error: unknown command '" << argv[1] << "' (known: " << known << ")"
+                << std::endl;
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
