@@ -8,3 +8,4 @@ function(cmglab_add_benchmark name)
 endfunction()
 
 cmglab_add_benchmark(indices_benchmark indices_benchmark.cpp)
+cmglab_add_benchmark(steering_benchmark steering_benchmark.cpp)

@@ -1,1 +1,168 @@
+// Identities between the indices and with an independent SVD (NOTES §4), the result fields,
+// the evaluation orders, workspace reuse, and symmetries of the model.
 #include <gtest/gtest.h>
+
+#include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "cmglab/indices/index.hpp"
+#include "cmglab/kinematics.hpp"
+#include "test_util.hpp"
+
+namespace cmglab::test {
+namespace {
+
+constexpr double kEps = std::numeric_limits<double>::epsilon();
+
+// The library gets σ_k² as eigenvalues of A = F Fᵀ; their absolute error is ≈ c·ε·λ1, so σ3 and
+// everything built on it carry a relative error ≈ c·ε·κ²/2 (κ = σ1/σ3). The comparisons with an
+// independent JacobiSVD of F use that bound with c = 16 (the library's own rounding allowance).
+double SvdTolerance(const Eigen::Vector3d& s) {
+  const double k = s[0] / s[2];
+  return 16 * kEps * (1 + k * k);
+}
+
+class IndexIdentitiesTest : public ::testing::TestWithParam<ArrayCase> {
+ protected:
+  Array array_ = GetParam().Make();
+  std::mt19937_64 rng_{Seed("identities/" + CaseName(GetParam()))};
+};
+
+TEST_P(IndexIdentitiesTest, ValuesAndResultFieldsMatchIndependentSvd) {
+  for (int s = 0; s < 100; ++s) {
+    const Eigen::VectorXd g = RandomGamma(rng_, array_.size());
+    const RefKinematics k = RotatedKinematics(array_, g);
+    const RefSvd svd = Svd(k.F);
+    const double tol = SvdTolerance(svd.sigma);
+    for (IndexId id : kAllIndexIds) {
+      const double expected = IndexFromSvd(id, svd.sigma, k.A);
+      const IndexResult<kDynamic> r = Evaluate(id, {}, array_, g);
+      const std::string w = ToString(id) + " at " + Vec(g) + ", sigma = " + Vec(svd.sigma);
+      EXPECT_NEAR(r.value, expected, tol * std::max(1.0, std::abs(expected))) << w;
+      // index.hpp: singular values, det and condition number are filled for every index.
+      EXPECT_LE(RelError(r.singular_values, svd.sigma), tol)
+          << w << ": singular_values " << Vec(r.singular_values);
+      EXPECT_NEAR(r.det, std::pow(svd.sigma.prod(), 2), tol) << w;
+      EXPECT_NEAR(r.condition_number, svd.sigma[0] / svd.sigma[2],
+                  tol * svd.sigma[0] / svd.sigma[2])
+          << w << ": condition_number";
+      EXPECT_FALSE(r.singular) << w;
+    }
+  }
+}
+
+TEST_P(IndexIdentitiesTest, V5IsMinusHalfExpMinus2V3WithItsDerivatives) {
+  // V5 = −½|A| = −½e^{−2V3}: ∇V5 = e^{−2V3}∇V3, ∇²V5 = e^{−2V3}(∇²V3 − 2∇V3∇V3ᵀ). The library
+  // computes V5 in polynomial form and V3 in adjugate form, so this relates two code paths.
+  for (int s = 0; s < 100; ++s) {
+    const Eigen::VectorXd g = RandomGamma(rng_, array_.size());
+    const IndexResult<kDynamic> v3 = Evaluate(IndexId::kV3, {}, array_, g);
+    const IndexResult<kDynamic> v5 = Evaluate(IndexId::kV5, {}, array_, g);
+    const double e = std::exp(-2 * v3.value);
+    const Eigen::MatrixXd h5 = e * (v3.hessian - 2 * v3.gradient * v3.gradient.transpose());
+    EXPECT_NEAR(v5.value, -0.5 * e, 1e-13) << Vec(g);
+    EXPECT_LE(RelError(v5.gradient, e * v3.gradient), 1e-12) << Vec(g);
+    EXPECT_LE(RelError(v5.hessian, h5), 1e-12) << Vec(g) << "\n" << v5.hessian << "\nvs\n" << h5;
+  }
+}
+
+TEST_P(IndexIdentitiesTest, V3IsMinusLogOfSingularValueProductAndV7IsHalfTraceOfASquared) {
+  for (int s = 0; s < 100; ++s) {
+    const Eigen::VectorXd g = RandomGamma(rng_, array_.size());
+    const RefKinematics k = RotatedKinematics(array_, g);
+    const RefSvd svd = Svd(k.F);
+    // Consistency inside the library: V3 against the σ reported with a σ-based index.
+    const IndexResult<kDynamic> v1 = Evaluate(IndexId::kV1, {}, array_, g);
+    const IndexResult<kDynamic> v3 = Evaluate(IndexId::kV3, {}, array_, g);
+    EXPECT_NEAR(v3.value, -std::log(v1.singular_values.prod()), SvdTolerance(svd.sigma)) << Vec(g);
+    EXPECT_NEAR(v3.value, -std::log(svd.sigma.prod()), SvdTolerance(svd.sigma)) << Vec(g);
+    // V7 = ½ Σ_ij (f_iᵀf_j)² (eq. 10) = ½ tr A² = ½ Σ σ_k⁴.
+    const IndexResult<kDynamic> v7 = Evaluate(IndexId::kV7, {}, array_, g);
+    double sum = 0;
+    for (int i = 0; i < k.F.cols(); ++i)
+      for (int j = 0; j < k.F.cols(); ++j) sum += std::pow(k.F.col(i).dot(k.F.col(j)), 2);
+    EXPECT_NEAR(v7.value, 0.5 * sum, 1e-13 * sum) << Vec(g);
+    EXPECT_NEAR(v7.value, 0.5 * (k.A * k.A).trace(), 1e-13 * sum) << Vec(g);
+    EXPECT_NEAR(v7.value, 0.5 * svd.sigma.array().pow(4).sum(), 1e-13 * sum) << Vec(g);
+  }
+}
+
+TEST_P(IndexIdentitiesTest, OrdersAgreeAndWorkspaceReuseIsHarmless) {
+  const ArrayModel<kDynamic> model(array_);
+  IndexWorkspace<kDynamic> shared_ws;
+  IndexResult<kDynamic> shared_r;
+  for (int s = 0; s < 30; ++s) {
+    const Eigen::VectorXd g = RandomGamma(rng_, array_.size());
+    for (IndexId id : kAllIndexIds) {
+      for (HessianMode mode : {HessianMode::kExact, HessianMode::kPaper}) {
+        for (double th : {0.0, 0.3}) {
+          const IndexOptions opt{mode, th};
+          const IndexResult<kDynamic> rv = Evaluate(id, opt, array_, g, Order::kValue);
+          const IndexResult<kDynamic> rg = Evaluate(id, opt, array_, g, Order::kGradient);
+          const IndexResult<kDynamic> rh = Evaluate(id, opt, array_, g, Order::kHessian);
+          const std::string w = ToString(id) + "/" + ToString(mode) + " Th " +
+                                std::to_string(th) + " at " + Vec(g);
+          EXPECT_EQ(rv.value, rh.value) << w;
+          EXPECT_EQ(rg.value, rh.value) << w;
+          EXPECT_LE(RelError(rg.gradient, rh.gradient), 1e-14) << w;
+          EXPECT_EQ(rv.epsilon, rh.epsilon) << w;
+          // The same evaluation through a workspace and result used before for other indices
+          // and configurations.
+          EvaluateIndex<kDynamic>(id, opt, model, g, Order::kHessian, &shared_ws, &shared_r);
+          EXPECT_EQ(shared_r.value, rh.value) << w;
+          EXPECT_LE(RelError(shared_r.gradient, rh.gradient), 0.0) << w;
+          EXPECT_LE(RelError(shared_r.hessian, rh.hessian), 0.0) << w;
+          EXPECT_EQ(shared_r.det, rh.det) << w;
+          EXPECT_EQ(shared_r.epsilon, rh.epsilon) << w;
+          EXPECT_EQ(shared_r.limiter_quantity, rh.limiter_quantity) << w;
+          EXPECT_EQ(shared_r.singular, rh.singular) << w;
+        }
+      }
+    }
+  }
+}
+
+TEST_P(IndexIdentitiesTest, InvariantUnderBodyRotationsAndHalfTurns) {
+  // V depends on γ only through the spectrum of A: turning the body frame (A → R A Rᵀ) or a
+  // gimbal by π (h_k, f_k → −h_k, −f_k) changes no value, gradient or Hessian.
+  const ArrayModel<kDynamic> model(array_);
+  IndexWorkspace<kDynamic> ws;
+  IndexResult<kDynamic> r;
+  for (int s = 0; s < 30; ++s) {
+    const Eigen::VectorXd g = RandomGamma(rng_, array_.size());
+    const Eigen::Matrix3d R =
+        Eigen::AngleAxisd(1.0 + s, Eigen::Vector3d(RandomUnit(rng_, 3))).toRotationMatrix();
+    Eigen::VectorXd gs = g;
+    gs[s % g.size()] += kPi;
+    for (IndexId id : kAllIndexIds) {
+      for (HessianMode mode : {HessianMode::kExact, HessianMode::kPaper}) {
+        const IndexResult<kDynamic> base = Evaluate(id, {mode, 0.0}, array_, g);
+        const std::string w = ToString(id) + "/" + ToString(mode) + " at " + Vec(g);
+        // 1e-12·κ²: the rotated A rounds differently and the library resolves λ3 to ε·λ1.
+        const RefSvd svd = Svd(RotatedKinematics(array_, g).F);
+        const double tol = std::max(1e-12, SvdTolerance(svd.sigma));
+        ComputeKinematics(model, g, &ws.kin);
+        ws.kin.H = R * ws.kin.H;
+        ws.kin.F = R * ws.kin.F;
+        ws.kin.A = ws.kin.F * ws.kin.F.transpose();
+        EvaluateIndexOnKinematics<kDynamic>(id, {mode, 0.0}, Order::kHessian, &ws, &r);
+        EXPECT_NEAR(r.value, base.value, tol * std::max(1.0, std::abs(base.value))) << w;
+        EXPECT_LE(RelError(r.gradient, base.gradient), tol) << "rotated body, " << w;
+        EXPECT_LE(RelError(r.hessian, base.hessian), tol) << "rotated body, " << w;
+        const IndexResult<kDynamic> half = Evaluate(id, {mode, 0.0}, array_, gs);
+        EXPECT_NEAR(half.value, base.value, tol * std::max(1.0, std::abs(base.value))) << w;
+        EXPECT_LE(RelError(half.gradient, base.gradient), tol) << "half turn, " << w;
+        EXPECT_LE(RelError(half.hessian, base.hessian), tol) << "half turn, " << w;
+      }
+    }
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, IndexIdentitiesTest, ::testing::ValuesIn(AllArrayCases()),
+                         [](const auto& info) { return CaseName(info.param); });
+
+}  // namespace
+}  // namespace cmglab::test

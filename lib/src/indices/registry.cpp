@@ -8,6 +8,8 @@
 #include <stdexcept>
 #include <string>
 
+#include <Eigen/Eigenvalues>
+
 #include "index_internal.hpp"
 
 namespace cmglab {
@@ -83,12 +85,20 @@ HessianMode HessianModeFromString(std::string_view s) {
 
 template <int N>
 void ComputeConditioning(IndexWorkspace<N>* ws, IndexResult<N>* out) {
+  // Eigenvalues only, closed form for the 3×3 A (fast enough for a per-step diagnostic; its
+  // absolute error is O(ε‖A‖) like the iterative solver's). σ3 is 0 below the same resolution
+  // floor as the indices use.
   internal::ComputeDeterminantData(ws);
-  internal::ComputeSigmaData(ws, Order::kValue, HessianMode::kExact);
-  out->singular_values = ws->sigma;
+  Eigen::SelfAdjointEigenSolver<Mat3> es;
+  es.computeDirect(ws->kin.A, Eigen::EigenvaluesOnly);
+  const double lam_tol = 16 * std::numeric_limits<double>::epsilon() * ws->kin.A.norm();
+  for (int k = 0; k < 3; ++k) {
+    const double l = es.eigenvalues()[2 - k];
+    out->singular_values[k] = l > lam_tol ? std::sqrt(l) : 0.0;
+  }
   out->det = ws->det;
-  out->condition_number =
-      ws->sigma[2] > 0 ? ws->sigma[0] / ws->sigma[2] : std::numeric_limits<double>::infinity();
+  const Vec3& s = out->singular_values;
+  out->condition_number = s[2] > 0 ? s[0] / s[2] : std::numeric_limits<double>::infinity();
 }
 
 template <int N>

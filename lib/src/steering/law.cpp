@@ -39,6 +39,16 @@ bool LawOptions::IsValid(std::string* error) const {
 
 namespace internal {
 bool SolveSymmetric3(const Mat3& A, const Vec3& b, Vec3* x) {
+  // Fast path: Cholesky, accepted when its pivots show a reciprocal condition ≥ 1e-14.
+  Eigen::LLT<Mat3> llt(A);
+  if (llt.info() == Eigen::Success) {
+    const auto d = llt.matrixLLT().diagonal();
+    const double lo = d.minCoeff(), hi = d.maxCoeff();
+    if (lo * lo >= 1e-14 * hi * hi) {
+      *x = llt.solve(b);
+      return x->allFinite();
+    }
+  }
   Eigen::LDLT<Mat3> ldlt(A);
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() >= 1e-14)) return false;
   *x = ldlt.solve(b);
@@ -80,6 +90,11 @@ void SteeringLaw<N>::Compute(const ArrayModel<N>& model, const VecN<N>& gamma, c
   }
   out->diagnostics.rate_limited = ApplyRateLimit<N>(options_.rate_limit, &out->rates);
   out->torque.noalias() = ws->index.kin.F * out->rates;
+  if (!ws->diagnostics) {
+    if (!have_index) out->index_value = 0.0;
+    out->condition_number = 0.0;
+    return;
+  }
   if (!have_index) {
     EvaluateIndexOnKinematics<N>(options_.index, {options_.hessian, 0.0}, Order::kValue,
                                  &ws->index, &ir);

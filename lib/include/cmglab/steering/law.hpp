@@ -82,6 +82,10 @@ struct SteerResult {
 // Per-step scratch, sized on first use; the 4-CMG path allocates nothing per step.
 template <int N>
 struct SteerWorkspace {
+  // Compute the index value and condition number of each step (an eigen-solve of FFᵀ). Off, only
+  // the rates, torque and law diagnostics are filled (index_value and condition_number read 0
+  // unless the law evaluated its index anyway) — for timing the law itself.
+  bool diagnostics = true;
   IndexWorkspace<N> index;
   IndexResult<N> index_result;
   MatN<N> B, Binv;

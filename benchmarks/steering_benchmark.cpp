@@ -1,0 +1,104 @@
+// Per-step time of every steering law on the 4-CMG pyramid (fixed-size path), side by side,
+// and the whole default torque-generation experiment (compute only: no CSV, no plots).
+//   build/benchmarks/steering_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+#include <benchmark/benchmark.h>
+
+#include <random>
+
+#include "cmglab/sim/torque_simulation.hpp"
+#include "cmglab/steering/law.hpp"
+
+namespace {
+
+using namespace cmglab;
+
+struct Fixture {
+  ArrayModel<4> model{MakePyramid(4, kDefaultSkew)};
+  std::vector<Eigen::Vector4d> gammas;
+  std::vector<Eigen::Vector3d> torques;
+  Fixture() {
+    std::mt19937_64 rng(42);
+    std::uniform_real_distribution<double> a(-3.14159, 3.14159), u(-1, 1);
+    for (int i = 0; i < 256; ++i) {
+      gammas.emplace_back(a(rng), a(rng), a(rng), a(rng));
+      torques.emplace_back(u(rng), u(rng), u(rng));
+    }
+  }
+};
+const Fixture& Shared() {
+  static const Fixture f;
+  return f;
+}
+
+// Rates only (the law itself), as the per-step targets are stated.
+void BM_LawStep(benchmark::State& state, LawOptions o) {
+  const Fixture& f = Shared();
+  auto law = MakeSteeringLaw<4>(o);
+  SteerWorkspace<4> ws;
+  ws.diagnostics = state.range(0) != 0;
+  SteerResult<4> r;
+  size_t i = 0;
+  for (auto _ : state) {
+    law->Compute(f.model, f.gammas[i & 255], f.torques[i & 255], 0.001 * i, &ws, &r);
+    benchmark::DoNotOptimize(r.rates.data());
+    ++i;
+  }
+}
+
+LawOptions Law(const std::string& name, IndexId id = IndexId::kV3,
+               HessianMode m = HessianMode::kPaper, double th = 0) {
+  LawOptions o;
+  o.law = name;
+  o.index = id;
+  o.hessian = m;
+  o.limiter_threshold = th;
+  return o;
+}
+
+BENCHMARK_CAPTURE(BM_LawStep, pinv, Law("pinv"))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, sr, Law("sr"))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, gsr, Law("gsr"))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, sda, Law("sda"))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lg, Law("lg"))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V1_paper, Law("lee", IndexId::kV1))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V1_exact, Law("lee", IndexId::kV1, HessianMode::kExact))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V2_paper, Law("lee", IndexId::kV2))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V2_exact, Law("lee", IndexId::kV2, HessianMode::kExact))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V3, Law("lee", IndexId::kV3))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V3_th0.1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V4_exact, Law("lee", IndexId::kV4, HessianMode::kExact))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V5, Law("lee", IndexId::kV5))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V6_exact, Law("lee", IndexId::kV6, HessianMode::kExact))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V7, Law("lee", IndexId::kV7))->ArgName("diagnostics")->Arg(0)->Arg(1);
+
+// The default §4.2 experiment's analytic cases, 40 s at Δt = 0.001 each, compute only.
+void BM_TorqueGenerationExperiment(benchmark::State& state) {
+  const std::vector<LawOptions> cases = {
+      Law("pinv"), Law("lee", IndexId::kV1), Law("lee", IndexId::kV2), Law("lee", IndexId::kV3),
+      Law("lee", IndexId::kV2, HessianMode::kPaper, 0.1),
+      Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1), Law("lee", IndexId::kV4),
+      Law("lee", IndexId::kV5), Law("lee", IndexId::kV6), Law("lee", IndexId::kV7),
+      Law("lee", IndexId::kV1, HessianMode::kExact), Law("lee", IndexId::kV2, HessianMode::kExact),
+      Law("lee", IndexId::kV4, HessianMode::kExact), Law("lee", IndexId::kV6, HessianMode::kExact),
+      [] {
+        LawOptions o = Law("lee", IndexId::kV3);
+        o.b_eigenvalue_floor = true;
+        return o;
+      }(),
+      Law("sr"), Law("gsr"), Law("sda"), Law("lg")};
+  const ArrayModel<4> model(MakePyramid(4, kDefaultSkew));
+  TorqueRunOptions ro;
+  ro.record = false;
+  for (auto _ : state) {
+    for (const auto& o : cases) {
+      auto law = MakeSteeringLaw<4>(o);
+      auto r = RunTorqueGeneration<4>(*law, model, Eigen::Vector4d::Zero(), SinusoidTorque{}, ro);
+      benchmark::DoNotOptimize(r.stats.max_torque_error);
+    }
+  }
+}
+BENCHMARK(BM_TorqueGenerationExperiment)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+}  // namespace
+
+BENCHMARK_MAIN();
