@@ -42,13 +42,8 @@ TEST_P(IndexIdentitiesTest, ValuesAndResultFieldsMatchIndependentSvd) {
       const IndexResult<kDynamic> r = Evaluate(id, {}, array_, g);
       const std::string w = ToString(id) + " at " + Vec(g) + ", sigma = " + Vec(svd.sigma);
       EXPECT_NEAR(r.value, expected, tol * std::max(1.0, std::abs(expected))) << w;
-      // index.hpp: singular values, det and condition number are filled for every index.
-      EXPECT_LE(RelError(r.singular_values, svd.sigma), tol)
-          << w << ": singular_values " << Vec(r.singular_values);
-      EXPECT_NEAR(r.det, std::pow(svd.sigma.prod(), 2), tol) << w;
-      EXPECT_NEAR(r.condition_number, svd.sigma[0] / svd.sigma[2],
-                  tol * svd.sigma[0] / svd.sigma[2])
-          << w << ": condition_number";
+      // det A by cofactors: absolute rounding ≈ 16ε‖A‖³ (the library's own det_tol).
+      EXPECT_NEAR(r.det, std::pow(svd.sigma.prod(), 2), 16 * kEps * std::pow(k.A.norm(), 3)) << w;
       EXPECT_FALSE(r.singular) << w;
     }
   }
@@ -163,6 +158,28 @@ TEST_P(IndexIdentitiesTest, InvariantUnderBodyRotationsAndHalfTurns) {
 
 INSTANTIATE_TEST_SUITE_P(Presets, IndexIdentitiesTest, ::testing::ValuesIn(AllArrayCases()),
                          [](const auto& info) { return CaseName(info.param); });
+
+class ResultFieldsTest : public ::testing::TestWithParam<IndexId> {};
+
+TEST_P(ResultFieldsTest, SingularValuesAndConditionNumberFilledForEveryIndex) {
+  // index.hpp: IndexResult::singular_values "σ1 ≥ σ2 ≥ σ3 (filled for every index)";
+  // condition_number = σ1/σ3.
+  const Array array = MakePyramid(4, kPaperSkew);
+  std::mt19937_64 rng(Seed("fields/" + ToString(GetParam())));
+  for (int s = 0; s < 20; ++s) {
+    const Eigen::VectorXd g = RandomGamma(rng, 4);
+    const RefSvd svd = Svd(RotatedKinematics(array, g).F);
+    const double tol = SvdTolerance(svd.sigma), kappa = svd.sigma[0] / svd.sigma[2];
+    const IndexResult<kDynamic> r = Evaluate(GetParam(), {}, array, g);
+    ASSERT_LE(RelError(r.singular_values, svd.sigma), tol)
+        << ToString(GetParam()) << " at " << Vec(g) << ": singular_values "
+        << Vec(r.singular_values) << ", expected " << Vec(svd.sigma);
+    ASSERT_NEAR(r.condition_number, kappa, tol * kappa) << ToString(GetParam()) << " at " << Vec(g);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllIndices, ResultFieldsTest, ::testing::ValuesIn(kAllIndexIds),
+                         [](const auto& info) { return IndexName(info.param); });
 
 }  // namespace
 }  // namespace cmglab::test

@@ -23,6 +23,12 @@
 #include "cmglab/indices/index.hpp"
 #include "cmglab/kinematics.hpp"
 
+namespace cmglab {
+// Readable parameter names in gtest output.
+inline void PrintTo(IndexId id, std::ostream* os) { *os << ToString(id); }
+inline void PrintTo(HessianMode m, std::ostream* os) { *os << ToString(m); }
+}  // namespace cmglab
+
 namespace cmglab::test {
 
 inline constexpr double kPi = std::numbers::pi;

@@ -4,6 +4,10 @@
 #include <filesystem>
 #include <iostream>
 
+#include <unistd.h>
+
+#include "../runner/benchmark_pass.hpp"
+#include "../runner/evaluation.hpp"
 #include "../runner/experiment.hpp"
 #include "../runner/output.hpp"
 #include "cli_util.hpp"
@@ -38,11 +42,38 @@ Action AddRun(CLI::App& app) {
   };
 }
 
+namespace {
+// Progress on stderr: a bar on a terminal, plain lines otherwise.
+class Progress {
+ public:
+  explicit Progress(int total) : total_(total), tty_(::isatty(2)) {}
+  void Step(const std::string& what) {
+    ++done_;
+    if (tty_) {
+      const int width = 30, filled = width * (done_ - 1) / total_;
+      std::cerr << "\r[" << std::string(filled, '#') << std::string(width - filled, '.') << "] "
+                << done_ << "/" << total_ << " " << what << "\033[K" << std::flush;
+    } else {
+      std::cerr << "cmglab: [" << done_ << "/" << total_ << "] " << what << std::endl;
+    }
+  }
+  void Line(const std::string& s) {
+    if (tty_) std::cerr << "\r\033[K";
+    std::cerr << s << std::endl;
+  }
+
+ private:
+  int total_, done_ = 0;
+  bool tty_;
+};
+}  // namespace
+
 Action AddReproduce(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
-  CLI::App* cmd = app.add_subcommand("reproduce", "Run every experiment under experiments/");
+  CLI::App* cmd = app.add_subcommand(
+      "reproduce", "Run every experiment under experiments/, a benchmark pass, and write EVALUATION.md");
   cmd->add_option("--out", a->out, "output directory, e.g. results")->required();
-  cmd->add_flag("--quick", a->quick, "reduced horizons (smoke test)");
+  cmd->add_flag("--quick", a->quick, "reduced horizons and benchmark times (smoke test)");
   cmd->add_flag("--no-plots", a->no_plots, "skip the figures");
   return [cmd, a]() -> int {
     if (!*cmd) return -1;
@@ -50,19 +81,38 @@ Action AddReproduce(CLI::App& app) {
     for (const auto& e : std::filesystem::directory_iterator(SourceDir() / "experiments"))
       if (e.path().extension() == ".toml") files.push_back(e.path());
     std::sort(files.begin(), files.end());
-    ExperimentContext ctx{a->out, a->quick, !a->no_plots, &std::cerr};
-    int failed = 0, i = 0;
+    Progress progress(static_cast<int>(files.size()) + 2);
+    ExperimentContext ctx{a->out, a->quick, !a->no_plots, nullptr};
+    int failed = 0;
     for (const auto& f : files) {
-      std::cerr << "cmglab: [" << ++i << "/" << files.size() << "] " << f.filename().string() << std::endl;
+      progress.Step(f.filename().string());
       try {
-        PrintReport(RunExperimentFile(f.string(), ctx));
+        const ExperimentReport rep = RunExperimentFile(f.string(), ctx);
+        progress.Line("cmglab: " + rep.kind + ": wrote " + rep.dir.string());
+        for (const auto& n : rep.notes) progress.Line("cmglab: " + rep.kind + ": note: " + n);
       } catch (const std::exception& e) {
         ++failed;
-        std::cerr << "cmglab: error: " << f.filename().string() << ": " << e.what() << std::endl;
+        progress.Line("cmglab: error: " + f.filename().string() + ": " + e.what());
       }
     }
-    std::cerr << "cmglab: reproduce: " << (files.size() - failed) << " of " << files.size()
-              << " experiments succeeded" << std::endl;
+    progress.Step("benchmark pass");
+    BenchmarkPass bench;
+    try {
+      bench = RunBenchmarkPass(a->quick);
+    } catch (const std::exception& e) {
+      ++failed;
+      progress.Line(std::string("cmglab: error: benchmark pass: ") + e.what());
+    }
+    progress.Step("EVALUATION.md");
+    try {
+      WriteEvaluation(a->out, bench);
+      progress.Line("cmglab: wrote " + (std::filesystem::path(a->out) / "EVALUATION.md").string());
+    } catch (const std::exception& e) {
+      ++failed;
+      progress.Line(std::string("cmglab: error: evaluation: ") + e.what());
+    }
+    progress.Line("cmglab: reproduce: " + std::to_string(files.size() + 2 - failed) + " of " +
+                  std::to_string(files.size() + 2) + " steps succeeded");
     return failed ? 1 : 0;
   };
 }

@@ -29,6 +29,8 @@ bool LawOptions::IsValid(std::string* error) const {
     return fail("gsr dither parameters must be finite");
   if (!std::isfinite(lg_gain)) return fail("lg gain k must be finite");
   if (!(rate_limit >= 0) || !std::isfinite(rate_limit)) return fail("rate limit must be >= 0");
+  if (problem != "full" && problem != "model")
+    return fail("problem must be 'full' or 'model', got '" + problem + "'");
   if (W.size() > 0) {
     if (W.rows() != W.cols()) return fail("W must be square");
     if (!W.allFinite()) return fail("W must be finite");

@@ -25,6 +25,7 @@
 #include <vector>
 
 #include "cmglab/indices/index.hpp"
+#include "cmglab/steering/solver_summary.hpp"
 
 namespace cmglab {
 
@@ -55,6 +56,9 @@ struct LawOptions {
   double rate_limit = 0.0;
   // Solver back-end for `lee`: "analytic" (eq. 7) or one registered by solvers/ (eq. 8).
   std::string backend = "analytic";
+  // Variant of eq. (8) a solver back-end solves: "full" (V at γ + cγ̇) or "model" (its quadratic
+  // model, = eq. 7 with ρ = 1); see cmglab/steering/problem.hpp. Ignored by "analytic".
+  std::string problem = "full";
 
   // Checks ranges (c > 0, ρ ≥ 0, …); on failure writes the reason and returns false.
   bool IsValid(std::string* error) const;
@@ -68,6 +72,8 @@ struct SteerDiagnostics {
   bool fallback = false;           // the SVD pseudo-inverse replaced the law this step
   bool rate_limited = false;       // the rate limit scaled the rates
   bool singular = false;           // FFᵀ singular to floating-point resolution
+  bool solver_used = false;        // a solver back-end solved eq. (8) this step (`solver` is set)
+  SolverSummary solver;            // its termination, iterations, objective, residual, time, fallback
 };
 
 template <int N>

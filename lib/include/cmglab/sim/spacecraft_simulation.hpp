@@ -1,0 +1,203 @@
+// Spacecraft angular-rate control with CMGs (paper §4.3, Figs. 5–6): the controller of eq. (25),
+// any steering law turning its torque into gimbal rates, and the dynamics of eqs. (4)–(5)
+// (cmglab/dynamics/spacecraft.hpp) integrated by RK4 with a fixed step (paper: Δt = 0.1 s).
+//
+// Controller, eq. (25), with the sign convention of eq. (6) (τ_CMG = −I_wh Ω F γ̇):
+//   F γ̇ = u := [K_P J_T (ω − ω^e) − ω × J_T ω + τ_i] / (I_wh Ω),
+//   ω^e(t) = a ∘ sin(b t + φ), the paper's a = 0.1 (1, 1, 1), b = (0.1, 0.2, 0.3), φ = 0.
+// Put into eq. (4), a law that meets F γ̇ = u exactly gives J_T ω̇ = −K_P J_T (ω − ω^e) + τ_e, i.e.
+// ω̇ = −K_P (ω − ω^e) without external torque, whatever the law — when the τ_i in u is the τ_i the
+// plant feels. J_T is the model's (J_T(γ) in the consistent model: the controller knows it; "all
+// states known", §4.3). τ_e is a disturbance the controller does not know.
+//
+// Two terms need a choice (RateControlOptions, kept in the experiment's TOML):
+//  * γ̈ in τ_i (eq. 5, first term). The rates are an algebraic output of the law, so γ̈ is not a
+//    state. kNeglect: γ̈ = 0 in the controller and in the plant. kPrevious: over step k, γ̈ is held
+//    at the finite difference of the previous step's rates, (γ̇⁽⁴⁾_{k−1} − γ̇⁽¹⁾_{k−1}) / Δt (stage
+//    4 at t_k minus stage 1 at t_{k−1}), zero over the first step; the same value is used by the
+//    controller and the plant (so the closed loop is unaffected by it, only momentum is).
+//  * τ_i depends on γ̇ itself (eq. 5): the controller is implicit in γ̇. kPrevious: the controller's
+//    τ_i uses the rates of the previous law evaluation (previous RK4 stage; before the first
+//    step, the rates computed with γ̇ = 0 in τ_i); the plant's τ_i uses the rates the law returns.
+//    kFixedPoint: at every stage, iterate γ̇ ← law(u(τ_i(γ̇))) tau_i_iterations times starting from
+//    the previous stage's rates (the map contracts by ~(I_cg + |I_ch − I_cf|)‖ω‖/(I_wh Ω σ3), ~1e-3
+//    in the paper's runs). With converged iterations the controller's and the plant's τ_i agree
+//    and the identity J_T ω̇ = −K_P J_T (ω − ω^e) holds exactly for torque-exact laws.
+//
+// The steering law is evaluated at every RK4 stage (at the stage's time, γ and ω); stage 1 of step
+// k gives the rates, condition number and torque recorded at t_k. k = 0…steps: the final state is
+// evaluated too. The 4-CMG loop allocates nothing apart from the recorded series (reserved ahead).
+//
+//   cmglab::SpacecraftModel<4> m(cmglab::MakePyramid(4, cmglab::kDefaultSkew), {});
+//   auto law = cmglab::MakeSteeringLaw<4>(o);
+//   cmglab::SpacecraftRunOptions ro;                 // Δt = 0.1 s, 200 s, τ_i and γ̈ "previous"
+//   auto r = cmglab::RunSpacecraftControl<4>(*law, m, gamma0, omega0, ro);
+#pragma once
+
+#include <functional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "cmglab/dynamics/spacecraft.hpp"
+#include "cmglab/steering/law.hpp"
+
+namespace cmglab {
+
+enum class GammaDdotMode { kNeglect, kPrevious };
+enum class TauIMode { kPrevious, kFixedPoint };
+std::string ToString(GammaDdotMode m);  // "neglect" | "previous"
+std::string ToString(TauIMode m);       // "previous" | "fixed_point"
+// Throw std::invalid_argument naming the unknown string.
+GammaDdotMode GammaDdotModeFromString(std::string_view s);
+TauIMode TauIModeFromString(std::string_view s);
+
+// ω^e(t) = amplitude ∘ sin(frequency t + phase) (§4.3).
+struct RateReference {
+  Vec3 amplitude{0.1, 0.1, 0.1};  // rad/s
+  Vec3 frequency{0.1, 0.2, 0.3};  // rad/s
+  Vec3 phase = Vec3::Zero();
+  Vec3 operator()(double t) const {
+    return amplitude.cwiseProduct(
+        (frequency * t + phase).unaryExpr([](double x) { return std::sin(x); }));
+  }
+};
+
+struct RateControlOptions {
+  double K_P = 0.2;  // Table 1
+  RateReference reference;
+  // Default: one law evaluation per RK4 stage (the rates of the previous stage in τ_i).
+  TauIMode tau_i = TauIMode::kPrevious;
+  int tau_i_iterations = 3;  // law evaluations per stage for kFixedPoint (≥ 1)
+  GammaDdotMode gamma_ddot = GammaDdotMode::kPrevious;
+  // K_P ≥ 0, reference finite, tau_i_iterations in [1, 100].
+  bool IsValid(std::string* error) const;
+};
+
+// u of eq. (25), normalised by I_wh Ω, with τ_i evaluated at rates `rate_estimate` and γ̈.
+template <int N>
+Vec3 RequiredTorque(const SpacecraftModel<N>& m, const SpacecraftState<N>& s, double K_P,
+                    const Vec3& omega, const Vec3& omega_e, const VecN<N>& rate_estimate,
+                    const VecN<N>& gamma_ddot);
+
+// Scratch of one closed-loop evaluation, sized once.
+template <int N>
+struct ClosedLoopWorkspace {
+  SpacecraftState<N> state;
+  SteerWorkspace<N> steer;
+  SteerResult<N> steer_result;
+};
+
+template <int N>
+struct ClosedLoopEvaluation {
+  Vec3 omega_dot;      // eq. (4) with the law's rates
+  VecN<N> rates;       // γ̇ from the law
+  Vec3 u;              // eq. (25) as given to the law (last iteration)
+  Vec3 omega_e;        // ω^e(t)
+  Vec3 tau_e;          // τ_e(t)
+  int law_evaluations = 0;
+};
+
+// One evaluation of the closed loop at (t, ω, γ): eq. (25) → law → γ̇ → eq. (4) → ω̇. The law's
+// diagnostics (condition number, …) are in ws->steer_result; set ws->steer.diagnostics to have
+// them computed. Throws what the law throws (non-finite input).
+template <int N>
+void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
+                        const RateControlOptions& o, double t, const Vec3& omega,
+                        const VecN<N>& gamma, const VecN<N>& rate_estimate,
+                        const VecN<N>& gamma_ddot, ClosedLoopWorkspace<N>* ws,
+                        ClosedLoopEvaluation<N>* out);
+
+struct SpacecraftRunOptions {
+  double dt = 0.1;         // s, RK4 step (paper)
+  double duration = 200;   // s (NOTES.md §5: the paper gives no horizon; 200 s chosen)
+  double start_window = 10;  // s: max_rate_norm_start is the peak ‖γ̇‖ over [0, start_window]
+  RateControlOptions control;
+  bool record = true;  // keep the per-step series (off for timing)
+};
+
+// One row per step boundary t_k = k Δt, k = 0…steps (stage-1 values).
+struct SpacecraftSeries {
+  int n = 0;  // CMGs
+  std::vector<double> t, condition_number, rate_norm, tracking_error, torque_error, momentum_norm;
+  std::vector<double> omega, omega_e;  // 3 per row
+  std::vector<double> gamma, rates;    // n per row
+  size_t size() const { return t.size(); }
+};
+
+// Statistics over the rows k = 0…steps.
+struct SpacecraftRunStats {
+  long steps = 0;
+  long law_evaluations = 0;
+  double max_condition_number = 0, mean_condition_number = 0;  // finite values only
+  double max_rate_norm = 0;        // max ‖γ̇_k‖ (rad/s)
+  double max_rate_norm_start = 0;  // over t_k ≤ start_window
+  double rms_tracking_error = 0;   // sqrt(mean ‖ω_k − ω^e(t_k)‖²)
+  double max_tracking_error = 0, final_tracking_error = 0;
+  // Largest |F γ̇_k − u_k| · I_wh Ω: torque asked of the law and not delivered (N m).
+  double max_torque_error = 0;
+  // max_k | |L_k| − |L_0| | / |L_0|, L as in dynamics/spacecraft.hpp (*). Conserved only by the
+  // consistent model without τ_e; the γ̈ and τ_i choices and RK4 contribute to it.
+  double momentum_drift = 0;
+  double initial_momentum_norm = 0;
+  long fallback_steps = 0, b_indefinite_steps = 0, rate_limited_steps = 0, nonfinite_steps = 0;
+  Eigen::VectorXd final_gamma;
+  Vec3 final_omega = Vec3::Zero();
+  double seconds = 0;  // wall time of the loop (not bit-reproducible)
+};
+
+struct SpacecraftRunResult {
+  SpacecraftRunStats stats;
+  SpacecraftSeries series;  // empty unless options.record
+};
+
+// Throws std::invalid_argument for invalid options or sizes.
+template <int N>
+SpacecraftRunResult RunSpacecraftControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
+                                         const VecN<N>& gamma0, const Vec3& omega0,
+                                         const SpacecraftRunOptions& options);
+
+// ---- Controller off: gimbals at prescribed angles γ(t) (with γ̇(t), γ̈(t)) -------------------
+
+// γ_i(t) = offset_i + amplitude_i sin(frequency_i t + phase_i), with its exact derivatives.
+struct SinusoidalGimbals {
+  Eigen::VectorXd offset, amplitude, frequency, phase;
+  template <int N>
+  void operator()(double t, VecN<N>* gamma, VecN<N>* rates, VecN<N>* accel) const {
+    const int n = static_cast<int>(offset.size());
+    gamma->resize(n);
+    rates->resize(n);
+    accel->resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double x = frequency[i] * t + phase[i], w = frequency[i];
+      (*gamma)[i] = offset[i] + amplitude[i] * std::sin(x);
+      (*rates)[i] = amplitude[i] * w * std::cos(x);
+      (*accel)[i] = -amplitude[i] * w * w * std::sin(x);
+    }
+  }
+};
+
+struct PrescribedRunOptions {
+  double dt = 0.01;
+  double duration = 1000;
+  long record_stride = 0;  // keep |L| every k-th step (0: none)
+};
+
+struct PrescribedRunResult {
+  long steps = 0;
+  double initial_momentum_norm = 0;
+  double max_relative_drift = 0;    // max_k | |L_k| − |L_0| | / |L_0|
+  double final_relative_drift = 0;  // (|L_end| − |L_0|) / |L_0|, signed
+  Vec3 final_omega = Vec3::Zero();
+  std::vector<double> t, momentum_norm;  // every record_stride-th step
+};
+
+// Integrates ω by RK4 under eq. (4) with τ_e of the model, the gimbals following motion(t) exactly
+// (γ, γ̇, γ̈ at every stage time). For the conservation tests.
+template <int N>
+PrescribedRunResult RunPrescribedGimbals(
+    const SpacecraftModel<N>& m, const Vec3& omega0,
+    const std::function<void(double, VecN<N>*, VecN<N>*, VecN<N>*)>& motion,
+    const PrescribedRunOptions& options);
+
+}  // namespace cmglab

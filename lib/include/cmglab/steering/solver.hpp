@@ -1,0 +1,152 @@
+// Solving the steering optimisation (paper eq. 8) numerically at every step, behind one interface.
+//
+// The core knows no solver: a back-end is a SolverBackend<N> (solvers/ceres, solvers/ipopt,
+// solvers/nlopt, each its own CMake target) that translates a SteeringProblem into its solver's
+// terms and the answer back. Everything else is here, the same for every back-end:
+//   SolverOptions   one options type (problem variant, budget, tolerances, warm start, …);
+//   SolverSummary   one result type with one Termination enum (solver_summary.hpp);
+//   SolverLaw<N>    the SteeringLaw that builds the problem each step, warm-starts the back-end,
+//                   times it, counts, and falls back to the analytic eq. (7) rates when a solve
+//                   fails, does not converge, throws or returns non-finite rates — one bad solve
+//                   never aborts a run.
+//
+//   cmglab::LawOptions lo;  lo.law = "lee";  lo.index = cmglab::IndexId::kV3;
+//   cmglab::SolverOptions so;  so.problem = cmglab::ProblemKind::kFull;
+//   auto law = cmglab::MakeSolverLaw<4>(lo, so, cmglab::solvers::MakeBackend<4>("ipopt", so));
+//   law->Compute(model, gamma, u, t, &ws, &r);   // r.diagnostics.solver: termination, iterations, …
+//
+// Usually the law comes from MakeSteeringLaw with LawOptions::backend = "ceres" | "ipopt" |
+// "nlopt" after cmglab::solvers::RegisterAll() (solvers/include/cmglab/solvers/registry.hpp).
+//
+// The back-end laws always use the exact Hessian of V (HessianMode::kExact, whatever
+// LawOptions::hessian says): eq. (8) is posed for V itself, the paper's Hessian approximation is not
+// the Hessian of any objective (a Newton-type back-end would stall on it), and the `model` variant
+// is then eq. (7) in exact mode. options().hessian reports kExact.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <string_view>
+
+#include "cmglab/steering/law.hpp"
+#include "cmglab/steering/problem.hpp"
+#include "cmglab/steering/solver_summary.hpp"
+
+namespace cmglab {
+
+// Where each step's solve starts. Every start is first projected onto {F γ̇ = u}, so all back-ends
+// start from the same feasible point.
+enum class WarmStart {
+  kPreviousStep,  // the previous step's rates (the first step: minimum norm)
+  kMinimumNorm,   // F⁺u every step (a cold start)
+  kAnalytic,      // the eq. (7) rates every step (minimum norm where eq. 7 fails)
+};
+std::string ToString(WarmStart w);  // "previous_step" | "minimum_norm" | "analytic"
+WarmStart WarmStartFromString(std::string_view s);
+
+// NLopt algorithm of the nlopt back-end.
+enum class NloptAlgorithm {
+  kSlsqp,   // LD_SLSQP: sequential quadratic programming, equality constraints handled exactly
+  kAuglag,  // AUGLAG_EQ around LD_LBFGS: augmented-Lagrangian penalty on F γ̇ = u
+};
+std::string ToString(NloptAlgorithm a);  // "slsqp" | "auglag"
+NloptAlgorithm NloptAlgorithmFromString(std::string_view s);
+
+struct SolverOptions {
+  // kFull solves eq. (8) as written; kModel solves its quadratic model (= eq. 7 with ρ = 1).
+  ProblemKind problem = ProblemKind::kFull;
+  // Iteration budget (NLopt: objective evaluations − 1, as it counts no iterations). Converged
+  // solves take well under 20; 100 catches a stalling solve without hiding it. 0 is allowed (the
+  // start is then only checked, which forces a fallback unless it is already optimal).
+  int max_iterations = 100;
+  // Optimality tolerance, each back-end on its own measure: Ceres max|Zᵀ∇φ| (the reduced
+  // gradient), Ipopt `tol` (its scaled KKT error), NLopt `xtol_rel` (relative change of γ̇).
+  // 1e-10 is three orders above the rounding floor of φ's gradient and makes the rates agree with
+  // eq. (7) to ~1e-10 on the `model` problem.
+  double tolerance = 1e-10;
+  // Allowed ‖F γ̇ − u‖∞ for the back-ends that treat F γ̇ = u as a constraint (Ipopt
+  // `constr_viol_tol`, NLopt's per-constraint tolerance); Ceres meets it by construction.
+  // 1e-12 keeps the torque error of a solved step at the level of eq. (7)'s.
+  double constraint_tolerance = 1e-12;
+  // The rates change by O(Δt) per step, so the previous step's solution is the nearest guess.
+  WarmStart warm_start = WarmStart::kPreviousStep;
+  // SLSQP handles the equality constraints exactly on this tiny dense problem; AUGLAG for
+  // comparison.
+  NloptAlgorithm nlopt_algorithm = NloptAlgorithm::kSlsqp;
+
+  // Checks ranges (max_iterations ≥ 0, tolerances > 0 and finite); on failure writes the reason
+  // and returns false.
+  bool IsValid(std::string* error) const;
+};
+
+// A back-end: translates the problem for its solver and the answer back, and adds nothing.
+template <int N>
+class SolverBackend {
+ public:
+  virtual ~SolverBackend() = default;
+  virtual const char* name() const = 0;  // "ceres", "ipopt", "nlopt"
+  // Minimises `problem` (never rank-deficient, null_dim() ≥ 1) from `warm_start` (finite and on
+  // F γ̇ = u). Writes the solver's final rates to *rates and returns a summary with termination
+  // and iterations set (SolverLaw fills the other fields). Should not throw; SolverLaw catches if
+  // it does. Not const: a back-end keeps its solver's state between steps.
+  virtual SolverSummary Solve(const SteeringProblem<N>& problem, const VecN<N>& warm_start,
+                              VecN<N>* rates) = 0;
+};
+
+// Counts over the life of a SolverLaw.
+struct SolverCounters {
+  long steps = 0;        // Rates calls
+  long solves = 0;       // back-end Solve calls
+  long converged = 0;    // solves that converged with finite rates
+  long fallbacks = 0;    // steps that used the eq. (7) rates instead
+  long exceptions = 0;   // solves that threw
+  long iterations = 0;   // sum of SolverSummary::iterations
+  double time_us = 0;    // sum of SolverSummary::time_us
+};
+
+// The steering law that solves eq. (8) with a back-end at every step.
+//
+// Not thread-safe, by design: the warm start (previous step's rates), the problem workspace and the
+// counters are mutable members, so one law instance serves one simulation run at a time (the
+// Compute of other laws is const and stateless; this one is const in signature only). Make one
+// law per run or per thread.
+template <int N>
+class SolverLaw final : public SteeringLaw<N> {
+ public:
+  // Throws std::invalid_argument for invalid options, law != "lee", ρ ≠ 1 (eq. 8 is eq. 7 with
+  // ρ = 1), the eigenvalue floor (a remedy of eq. 7, not part of eq. 8), a limiter with problem
+  // `full`, or a null back-end. Sets LawOptions::hessian to kExact and ::problem from `solver`.
+  SolverLaw(LawOptions law, const SolverOptions& solver, std::unique_ptr<SolverBackend<N>> backend);
+
+  const SolverOptions& solver_options() const { return solver_; }
+  const SolverBackend<N>& backend() const { return *backend_; }
+  const SolverCounters& counters() const { return counters_; }
+  // Forget the previous step's rates (the next step starts from the minimum-norm rates).
+  void ResetWarmStart() const { have_previous_ = false; }
+
+ protected:
+  bool Rates(const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const override;
+
+ private:
+  SolverOptions solver_;
+  std::unique_ptr<SolverBackend<N>> backend_;
+  mutable SteeringProblem<N> problem_;
+  mutable VecN<N> previous_;
+  mutable bool have_previous_ = false;
+  mutable SolverCounters counters_;
+};
+
+template <int N>
+std::unique_ptr<SolverLaw<N>> MakeSolverLaw(const LawOptions& law, const SolverOptions& solver,
+                                            std::unique_ptr<SolverBackend<N>> backend) {
+  return std::make_unique<SolverLaw<N>>(law, solver, std::move(backend));
+}
+
+// The SolverOptions a back-end law made by MakeSteeringLaw uses: the defaults, with `problem`
+// from LawOptions::problem.
+SolverOptions SolverOptionsFromLaw(const LawOptions& law);
+
+extern template class SolverLaw<4>;
+extern template class SolverLaw<kDynamic>;
+
+}  // namespace cmglab

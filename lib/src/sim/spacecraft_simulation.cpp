@@ -1,0 +1,291 @@
+// Spacecraft rate control (§4.3): controller eq. (25), steering law per RK4 stage, eqs. (4)–(5).
+#include "cmglab/sim/spacecraft_simulation.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace cmglab {
+
+namespace {
+std::string Lower(std::string_view s) {
+  std::string l(s);
+  std::transform(l.begin(), l.end(), l.begin(), [](unsigned char c) { return std::tolower(c); });
+  return l;
+}
+}  // namespace
+
+std::string ToString(GammaDdotMode m) {
+  return m == GammaDdotMode::kNeglect ? "neglect" : "previous";
+}
+std::string ToString(TauIMode m) { return m == TauIMode::kPrevious ? "previous" : "fixed_point"; }
+
+GammaDdotMode GammaDdotModeFromString(std::string_view s) {
+  const std::string l = Lower(s);
+  if (l == "neglect") return GammaDdotMode::kNeglect;
+  if (l == "previous") return GammaDdotMode::kPrevious;
+  throw std::invalid_argument("unknown gamma_ddot treatment '" + std::string(s) +
+                              "' (known: neglect, previous)");
+}
+
+TauIMode TauIModeFromString(std::string_view s) {
+  const std::string l = Lower(s);
+  if (l == "previous") return TauIMode::kPrevious;
+  if (l == "fixed_point") return TauIMode::kFixedPoint;
+  throw std::invalid_argument("unknown tau_i treatment '" + std::string(s) +
+                              "' (known: previous, fixed_point)");
+}
+
+bool RateControlOptions::IsValid(std::string* error) const {
+  auto fail = [&](const std::string& m) {
+    if (error) *error = m;
+    return false;
+  };
+  if (!(K_P >= 0) || !std::isfinite(K_P)) return fail("K_P must be >= 0");
+  if (!reference.amplitude.allFinite() || !reference.frequency.allFinite() ||
+      !reference.phase.allFinite())
+    return fail("the rate reference must be finite");
+  if (tau_i_iterations < 1 || tau_i_iterations > 100)
+    return fail("tau_i_iterations must be in [1, 100]");
+  return true;
+}
+
+template <int N>
+Vec3 RequiredTorque(const SpacecraftModel<N>& m, const SpacecraftState<N>& s, double K_P,
+                    const Vec3& omega, const Vec3& omega_e, const VecN<N>& rate_estimate,
+                    const VecN<N>& gamma_ddot) {
+  // u = [K_P J_T (ω − ω^e) − ω × J_T ω + τ_i] / (I_wh Ω)                               eq. (25)
+  const Vec3 Jw = s.J * omega;
+  const Vec3 tau_i = InternalTorque(m, s, omega, rate_estimate, gamma_ddot);
+  return (K_P * (s.J * (omega - omega_e)) - omega.cross(Jw) + tau_i) / m.wheel_momentum();
+}
+
+template <int N>
+void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
+                        const RateControlOptions& o, double t, const Vec3& omega,
+                        const VecN<N>& gamma, const VecN<N>& rate_estimate,
+                        const VecN<N>& gamma_ddot, ClosedLoopWorkspace<N>* ws,
+                        ClosedLoopEvaluation<N>* out) {
+  ComputeSpacecraftState(m, gamma, &ws->state);
+  out->omega_e = o.reference(t);
+  out->tau_e = m.external_torque(t);
+  const int evaluations = o.tau_i == TauIMode::kFixedPoint ? o.tau_i_iterations : 1;
+  const bool diagnostics = ws->steer.diagnostics;
+  out->rates = rate_estimate;
+  for (int it = 0; it < evaluations; ++it) {
+    out->u =
+        RequiredTorque(m, ws->state, o.K_P, omega, out->omega_e, out->rates, gamma_ddot);
+    // Only the last iteration's diagnostics are reported.
+    ws->steer.diagnostics = diagnostics && it + 1 == evaluations;
+    law.Compute(m.array, gamma, out->u, t, &ws->steer, &ws->steer_result);
+    out->rates = ws->steer_result.rates;
+  }
+  ws->steer.diagnostics = diagnostics;
+  out->law_evaluations = evaluations;
+  out->omega_dot =
+      AngularAcceleration(m, ws->state, omega, out->rates, gamma_ddot, out->tau_e);
+}
+
+template <int N>
+SpacecraftRunResult RunSpacecraftControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
+                                         const VecN<N>& gamma0, const Vec3& omega0,
+                                         const SpacecraftRunOptions& o) {
+  std::string error;
+  if (!o.control.IsValid(&error)) throw std::invalid_argument("spacecraft run: " + error);
+  if (!(o.dt > 0) || !std::isfinite(o.dt) || !(o.duration >= 0) || !std::isfinite(o.duration))
+    throw std::invalid_argument("spacecraft run: dt must be > 0 and duration >= 0");
+  const int n = m.size();
+  if (gamma0.size() != n)
+    throw std::invalid_argument("spacecraft run: expected " + std::to_string(n) +
+                                " initial gimbal angles, got " + std::to_string(gamma0.size()));
+  if (!gamma0.allFinite() || !omega0.allFinite())
+    throw std::invalid_argument("spacecraft run: initial state must be finite");
+
+  SpacecraftRunResult res;
+  SpacecraftRunStats& s = res.stats;
+  SpacecraftSeries& ser = res.series;
+  const long steps = std::lround(o.duration / o.dt);
+  const double dt = o.dt;
+  if (o.record) {
+    const size_t rows = steps + 1;
+    ser.n = n;
+    for (auto* v : {&ser.t, &ser.condition_number, &ser.rate_norm, &ser.tracking_error,
+                    &ser.torque_error, &ser.momentum_norm})
+      v->reserve(rows);
+    ser.omega.reserve(3 * rows);
+    ser.omega_e.reserve(3 * rows);
+    ser.gamma.reserve(n * rows);
+    ser.rates.reserve(n * rows);
+  }
+
+  ClosedLoopWorkspace<N> ws;
+  ClosedLoopEvaluation<N> e1, e2, e3, e4;
+  VecN<N> gamma = gamma0, g_stage, previous, alpha, zero;
+  zero.setZero(n);
+  alpha.setZero(n);
+  Vec3 omega = omega0, w_stage;
+  const bool use_alpha = o.control.gamma_ddot == GammaDdotMode::kPrevious;
+  const double hw = m.wheel_momentum();
+
+  // The first estimate of γ̇ for τ_i: the law's rates with γ̇ = 0 in τ_i (one evaluation).
+  ws.steer.diagnostics = false;
+  EvaluateClosedLoop(law, m, o.control, 0.0, omega, gamma, zero, zero, &ws, &e1);
+  previous = e1.rates;
+  s.law_evaluations += e1.law_evaluations;
+
+  double sum_cond = 0, sum_err2 = 0;
+  long finite_cond = 0;
+  const auto start = std::chrono::steady_clock::now();
+  for (long k = 0;; ++k) {
+    const double t = k * dt;
+    // Stage 1 at (t_k, ω_k, γ_k): also the recorded row k.
+    ws.steer.diagnostics = true;
+    EvaluateClosedLoop(law, m, o.control, t, omega, gamma, previous, alpha, &ws, &e1);
+    s.law_evaluations += e1.law_evaluations;
+    const SteerResult<N>& r = ws.steer_result;
+    const double cond = r.condition_number;
+    const double rate_norm = e1.rates.norm();
+    const double err = (omega - e1.omega_e).norm();
+    const double torque_err = hw * (r.torque - e1.u).norm();
+    const double L = AngularMomentum(m, ws.state, omega, e1.rates).norm();
+    if (k == 0) s.initial_momentum_norm = L;
+    if (std::isfinite(cond)) {
+      s.max_condition_number = std::max(s.max_condition_number, cond);
+      sum_cond += cond;
+      ++finite_cond;
+    } else {
+      ++s.nonfinite_steps;
+    }
+    s.max_rate_norm = std::max(s.max_rate_norm, rate_norm);
+    if (t <= o.start_window + 1e-9 * dt) s.max_rate_norm_start = std::max(s.max_rate_norm_start, rate_norm);
+    sum_err2 += err * err;
+    s.max_tracking_error = std::max(s.max_tracking_error, err);
+    s.final_tracking_error = err;
+    s.max_torque_error = std::max(s.max_torque_error, torque_err);
+    if (s.initial_momentum_norm > 0)
+      s.momentum_drift =
+          std::max(s.momentum_drift, std::abs(L - s.initial_momentum_norm) / s.initial_momentum_norm);
+    s.fallback_steps += r.diagnostics.fallback;
+    s.b_indefinite_steps += r.diagnostics.b_indefinite;
+    s.rate_limited_steps += r.diagnostics.rate_limited;
+    if (o.record) {
+      ser.t.push_back(t);
+      ser.condition_number.push_back(cond);
+      ser.rate_norm.push_back(rate_norm);
+      ser.tracking_error.push_back(err);
+      ser.torque_error.push_back(torque_err);
+      ser.momentum_norm.push_back(L);
+      for (int i = 0; i < 3; ++i) ser.omega.push_back(omega[i]);
+      for (int i = 0; i < 3; ++i) ser.omega_e.push_back(e1.omega_e[i]);
+      for (int i = 0; i < n; ++i) ser.gamma.push_back(gamma[i]);
+      for (int i = 0; i < n; ++i) ser.rates.push_back(e1.rates[i]);
+    }
+    if (k == steps) break;
+
+    // Stages 2–4 (classical RK4); the law is evaluated at each, diagnostics off.
+    ws.steer.diagnostics = false;
+    previous = e1.rates;
+    w_stage = omega + 0.5 * dt * e1.omega_dot;
+    g_stage = gamma + 0.5 * dt * e1.rates;
+    EvaluateClosedLoop(law, m, o.control, t + 0.5 * dt, w_stage, g_stage, previous, alpha, &ws,
+                       &e2);
+    previous = e2.rates;
+    w_stage = omega + 0.5 * dt * e2.omega_dot;
+    g_stage = gamma + 0.5 * dt * e2.rates;
+    EvaluateClosedLoop(law, m, o.control, t + 0.5 * dt, w_stage, g_stage, previous, alpha, &ws,
+                       &e3);
+    previous = e3.rates;
+    w_stage = omega + dt * e3.omega_dot;
+    g_stage = gamma + dt * e3.rates;
+    EvaluateClosedLoop(law, m, o.control, t + dt, w_stage, g_stage, previous, alpha, &ws, &e4);
+    previous = e4.rates;
+    s.law_evaluations += e2.law_evaluations + e3.law_evaluations + e4.law_evaluations;
+
+    omega += (dt / 6) * (e1.omega_dot + 2 * e2.omega_dot + 2 * e3.omega_dot + e4.omega_dot);
+    gamma += (dt / 6) * (e1.rates + 2 * e2.rates + 2 * e3.rates + e4.rates);
+    // γ̈ held over the next step: finite difference of this step's rates (t_{k+1} minus t_k).
+    if (use_alpha) alpha = (e4.rates - e1.rates) / dt;
+    if (!omega.allFinite() || !gamma.allFinite())
+      throw std::runtime_error("spacecraft run: state became non-finite at t = " +
+                               std::to_string(t + dt) + " s");
+  }
+  s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  s.steps = steps;
+  const long rows = steps + 1;
+  s.mean_condition_number = finite_cond ? sum_cond / finite_cond : 0;
+  s.rms_tracking_error = std::sqrt(sum_err2 / rows);
+  s.final_gamma = gamma;
+  s.final_omega = omega;
+  return res;
+}
+
+template <int N>
+PrescribedRunResult RunPrescribedGimbals(
+    const SpacecraftModel<N>& m, const Vec3& omega0,
+    const std::function<void(double, VecN<N>*, VecN<N>*, VecN<N>*)>& motion,
+    const PrescribedRunOptions& o) {
+  if (!(o.dt > 0) || !(o.duration >= 0))
+    throw std::invalid_argument("prescribed run: dt must be > 0 and duration >= 0");
+  PrescribedRunResult res;
+  const long steps = std::lround(o.duration / o.dt);
+  const double dt = o.dt;
+  SpacecraftState<N> st;
+  VecN<N> g, r, a;
+  Vec3 omega = omega0;
+  auto wdot = [&](double t, const Vec3& w) {
+    motion(t, &g, &r, &a);
+    ComputeSpacecraftState(m, g, &st);
+    return AngularAcceleration(m, st, w, r, a, m.external_torque(t));
+  };
+  auto momentum = [&](double t, const Vec3& w) {
+    motion(t, &g, &r, &a);
+    ComputeSpacecraftState(m, g, &st);
+    return AngularMomentum(m, st, w, r).norm();
+  };
+  const double L0 = momentum(0.0, omega);
+  res.initial_momentum_norm = L0;
+  double L = L0;
+  for (long k = 0; k <= steps; ++k) {
+    const double t = k * dt;
+    if (k > 0) L = momentum(t, omega);
+    const double drift = (L - L0) / L0;
+    res.max_relative_drift = std::max(res.max_relative_drift, std::abs(drift));
+    res.final_relative_drift = drift;
+    if (o.record_stride > 0 && k % o.record_stride == 0) {
+      res.t.push_back(t);
+      res.momentum_norm.push_back(L);
+    }
+    if (k == steps) break;
+    const Vec3 k1 = wdot(t, omega);
+    const Vec3 k2 = wdot(t + 0.5 * dt, omega + 0.5 * dt * k1);
+    const Vec3 k3 = wdot(t + 0.5 * dt, omega + 0.5 * dt * k2);
+    const Vec3 k4 = wdot(t + dt, omega + dt * k3);
+    omega += (dt / 6) * (k1 + 2 * k2 + 2 * k3 + k4);
+  }
+  res.steps = steps;
+  res.final_omega = omega;
+  return res;
+}
+
+#define CMGLAB_INSTANTIATE_SPACECRAFT_SIM(N)                                                   \
+  template Vec3 RequiredTorque<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&, double, \
+                                  const Vec3&, const Vec3&, const VecN<N>&, const VecN<N>&);   \
+  template void EvaluateClosedLoop<N>(const SteeringLaw<N>&, const SpacecraftModel<N>&,        \
+                                      const RateControlOptions&, double, const Vec3&,          \
+                                      const VecN<N>&, const VecN<N>&, const VecN<N>&,          \
+                                      ClosedLoopWorkspace<N>*, ClosedLoopEvaluation<N>*);      \
+  template SpacecraftRunResult RunSpacecraftControl<N>(                                        \
+      const SteeringLaw<N>&, const SpacecraftModel<N>&, const VecN<N>&, const Vec3&,           \
+      const SpacecraftRunOptions&);                                                            \
+  template PrescribedRunResult RunPrescribedGimbals<N>(                                        \
+      const SpacecraftModel<N>&, const Vec3&,                                                  \
+      const std::function<void(double, VecN<N>*, VecN<N>*, VecN<N>*)>&,                        \
+      const PrescribedRunOptions&);
+
+CMGLAB_INSTANTIATE_SPACECRAFT_SIM(4)
+CMGLAB_INSTANTIATE_SPACECRAFT_SIM(kDynamic)
+
+}  // namespace cmglab

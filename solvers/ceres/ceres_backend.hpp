@@ -1,0 +1,32 @@
+// The Ceres Solver 2.1 back-end for eq. (8).
+//
+// Formulation: ceres::GradientProblem on the null-space coordinates z ∈ ℝᴺ⁻³ of
+// γ̇ = F⁺u + Z z (SteeringProblem::EvaluateReduced), solved by GradientProblemSolver with dense
+// BFGS and a Wolfe line search. Why: Ceres has no general constrained NLP solver — its Problem API
+// is non-linear least squares, and eq. (8) is not a sum of squares (V4, V5 are negative, and
+// (1/c)V is no squared residual) — but the constraint F γ̇ = u is linear, so it is eliminated
+// exactly, and the reduced problem is unconstrained, which is what GradientProblem solves. Every
+// iterate then meets the constraint to rounding. BFGS rather than L-BFGS: the reduced problem has
+// N − 3 variables (one for the 4-CMG pyramid), so the dense update is free and on a quadratic it
+// recovers the exact curvature after one step. The line-search methods are first-order: the
+// Hessian of the problem is not used. Options: SolverOptions::tolerance → gradient_tolerance
+// (max|Zᵀ∇φ|), max_iterations → max_num_iterations; function and parameter tolerances are set
+// at rounding level so that they stop only a solve that can make no further progress.
+//
+// The public header names no Ceres type; Ceres is linked privately (target cmglab_solver_ceres).
+#pragma once
+
+#include <memory>
+
+#include "cmglab/steering/solver.hpp"
+
+namespace cmglab::solvers {
+
+template <int N>
+std::unique_ptr<SolverBackend<N>> MakeCeresBackend(const SolverOptions& options);
+
+extern template std::unique_ptr<SolverBackend<4>> MakeCeresBackend<4>(const SolverOptions&);
+extern template std::unique_ptr<SolverBackend<kDynamic>> MakeCeresBackend<kDynamic>(
+    const SolverOptions&);
+
+}  // namespace cmglab::solvers
