@@ -1,0 +1,189 @@
+// Ipopt adapter: eq. (8) as an Ipopt TNLP and Ipopt's return status back (formulation and why:
+// ipopt_backend.hpp).
+#include "ipopt_backend.hpp"
+
+#include <coin/IpIpoptApplication.hpp>
+#include <coin/IpSolveStatistics.hpp>
+#include <coin/IpTNLP.hpp>
+
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+namespace cmglab::solvers {
+
+namespace {
+
+using Ipopt::Index;
+using Ipopt::Number;
+
+// The TNLP of the problem set before each solve: x = γ̇, g(x) = F x, g_l = g_u = u.
+template <int N>
+class SteeringTnlp final : public Ipopt::TNLP {
+ public:
+  void Begin(const SteeringProblem<N>* p, const VecN<N>* start) {
+    problem_ = p;
+    start_ = start;
+    solution_.setConstant(p->num_rates(), std::numeric_limits<double>::quiet_NaN());
+  }
+  void End() { problem_ = nullptr; }
+  const VecN<N>& solution() const { return solution_; }
+
+  bool get_nlp_info(Index& n, Index& m, Index& nnz_jac_g, Index& nnz_h_lag,
+                    IndexStyleEnum& index_style) override {
+    n = problem_->num_rates();
+    m = 3;
+    nnz_jac_g = 3 * n;
+    nnz_h_lag = n * (n + 1) / 2;
+    index_style = C_STYLE;
+    return true;
+  }
+  bool get_bounds_info(Index n, Number* x_l, Number* x_u, Index m, Number* g_l,
+                       Number* g_u) override {
+    for (Index i = 0; i < n; ++i) {
+      x_l[i] = -kNoBound;
+      x_u[i] = kNoBound;
+    }
+    for (Index j = 0; j < m; ++j) g_l[j] = g_u[j] = problem_->u()[j];
+    return true;
+  }
+  bool get_starting_point(Index n, bool init_x, Number* x, bool init_z, Number*, Number*, Index,
+                          bool init_lambda, Number*) override {
+    if (init_z || init_lambda) return false;  // not asked for with the default options
+    if (init_x) Eigen::Map<VecN<N>>(x, n) = *start_;
+    return true;
+  }
+  bool eval_f(Index n, const Number* x, bool, Number& obj_value) override {
+    return problem_->Evaluate(Eigen::Map<const VecN<N>>(x, n), &obj_value, nullptr, nullptr);
+  }
+  bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
+    double f;
+    if (!problem_->Evaluate(Eigen::Map<const VecN<N>>(x, n), &f, &gradient_, nullptr))
+      return false;
+    Eigen::Map<VecN<N>>(grad_f, n) = gradient_;
+    return true;
+  }
+  bool eval_g(Index n, const Number* x, bool, Index, Number* g) override {
+    Eigen::Map<Vec3>(g) = problem_->F() * Eigen::Map<const VecN<N>>(x, n);
+    return true;
+  }
+  bool eval_jac_g(Index n, const Number*, bool, Index, Index, Index* iRow, Index* jCol,
+                  Number* values) override {
+    for (Index j = 0, k = 0; j < 3; ++j) {
+      for (Index i = 0; i < n; ++i, ++k) {
+        if (values == nullptr) {
+          iRow[k] = j;
+          jCol[k] = i;
+        } else {
+          values[k] = problem_->F()(j, i);
+        }
+      }
+    }
+    return true;
+  }
+  // Lower triangle of σ_f ∇²φ; the linear constraints add nothing.
+  bool eval_h(Index n, const Number* x, bool, Number obj_factor, Index, const Number*, bool, Index,
+              Index* iRow, Index* jCol, Number* values) override {
+    if (values == nullptr) {
+      for (Index i = 0, k = 0; i < n; ++i) {
+        for (Index j = 0; j <= i; ++j, ++k) {
+          iRow[k] = i;
+          jCol[k] = j;
+        }
+      }
+      return true;
+    }
+    double f;
+    if (!problem_->Evaluate(Eigen::Map<const VecN<N>>(x, n), &f, nullptr, &hessian_)) return false;
+    for (Index i = 0, k = 0; i < n; ++i)
+      for (Index j = 0; j <= i; ++j, ++k) values[k] = obj_factor * hessian_(i, j);
+    return true;
+  }
+  void finalize_solution(Ipopt::SolverReturn, Index n, const Number* x, const Number*,
+                         const Number*, Index, const Number*, const Number*, Number,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    solution_ = Eigen::Map<const VecN<N>>(x, n);
+  }
+
+ private:
+  static constexpr double kNoBound = 2e19;  // beyond nlp_{lower,upper}_bound_inf (±1e19)
+  const SteeringProblem<N>* problem_ = nullptr;
+  const VecN<N>* start_ = nullptr;
+  VecN<N> solution_, gradient_;
+  MatN<N> hessian_;
+};
+
+Termination FromIpopt(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+      return Termination::kConverged;
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return Termination::kMaxIterations;
+    case Ipopt::Invalid_Number_Detected:
+      return Termination::kNonFinite;
+    case Ipopt::Infeasible_Problem_Detected:
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return Termination::kInfeasible;
+    case Ipopt::NonIpopt_Exception_Thrown:
+    case Ipopt::Unrecoverable_Exception:
+      return Termination::kException;
+    default:
+      return Termination::kFailed;
+  }
+}
+
+template <int N>
+class IpoptBackend final : public SolverBackend<N> {
+ public:
+  explicit IpoptBackend(const SolverOptions& o) : app_(IpoptApplicationFactory()) {
+    std::string error;
+    if (!o.IsValid(&error)) throw std::invalid_argument("ipopt back-end: " + error);
+    auto opt = app_->Options();
+    bool ok = opt->SetIntegerValue("print_level", 0) && opt->SetStringValue("sb", "yes") &&
+              opt->SetIntegerValue("max_iter", o.max_iterations) &&
+              opt->SetNumericValue("tol", o.tolerance) &&
+              opt->SetNumericValue("constr_viol_tol", o.constraint_tolerance) &&
+              opt->SetIntegerValue("acceptable_iter", 0) &&
+              opt->SetStringValue("jac_c_constant", "yes") &&
+              opt->SetStringValue("hessian_constant",
+                                  o.problem == ProblemKind::kModel ? "yes" : "no");
+    std::istringstream no_options_file;  // Initialize() would read ./ipopt.opt
+    ok = ok && app_->Initialize(no_options_file) == Ipopt::Solve_Succeeded;
+    if (!ok) throw std::runtime_error("ipopt back-end: setting Ipopt's options failed");
+    nlp_ = new SteeringTnlp<N>();
+    tnlp_ = nlp_;
+  }
+
+  const char* name() const override { return "ipopt"; }
+
+  SolverSummary Solve(const SteeringProblem<N>& problem, const VecN<N>& warm_start,
+                      VecN<N>* rates) override {
+    nlp_->Begin(&problem, &warm_start);
+    const Ipopt::ApplicationReturnStatus status = app_->OptimizeTNLP(tnlp_);
+    nlp_->End();
+    SolverSummary s;
+    s.termination = FromIpopt(status);
+    const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
+    s.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
+    *rates = nlp_->solution();
+    return s;
+  }
+
+ private:
+  Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
+  SteeringTnlp<N>* nlp_ = nullptr;  // owned by tnlp_
+  Ipopt::SmartPtr<Ipopt::TNLP> tnlp_;
+};
+
+}  // namespace
+
+template <int N>
+std::unique_ptr<SolverBackend<N>> MakeIpoptBackend(const SolverOptions& options) {
+  return std::make_unique<IpoptBackend<N>>(options);
+}
+
+template std::unique_ptr<SolverBackend<4>> MakeIpoptBackend<4>(const SolverOptions&);
+template std::unique_ptr<SolverBackend<kDynamic>> MakeIpoptBackend<kDynamic>(const SolverOptions&);
+
+}  // namespace cmglab::solvers

@@ -1,0 +1,31 @@
+// The Ipopt 3.11 back-end for eq. (8).
+//
+// Formulation: the NLP as written, over γ̇ ∈ ℝᴺ (no bounds) with the 3 linear equality
+// constraints F γ̇ = u (g_l = g_u = u, constant dense Jacobian F), as an Ipopt TNLP with the exact
+// Hessian of the Lagrangian: the constraints are linear, so it is σ_f ∇²φ (lower triangle, dense).
+// Why: Ipopt is a general NLP solver with second derivatives, and eq. (8) is small, smooth and
+// equality-constrained — with no inequalities there is no barrier, and Ipopt's iteration is a
+// Newton step on the KKT system with a filter line search, so the `model` problem (a QP) is solved
+// in one iteration. Options: print_level 0 and sb yes (no banner), tol = SolverOptions::tolerance,
+// constr_viol_tol = constraint_tolerance, max_iter = max_iterations, jac_c_constant yes,
+// hessian_constant yes for `model`, acceptable_iter 0 (no "solved to acceptable level": either the
+// tolerance is met or the step falls back). One IpoptApplication is initialised per back-end
+// object and reused for every solve.
+//
+// The public header names no Ipopt type; Ipopt is linked privately (target cmglab_solver_ipopt).
+#pragma once
+
+#include <memory>
+
+#include "cmglab/steering/solver.hpp"
+
+namespace cmglab::solvers {
+
+template <int N>
+std::unique_ptr<SolverBackend<N>> MakeIpoptBackend(const SolverOptions& options);
+
+extern template std::unique_ptr<SolverBackend<4>> MakeIpoptBackend<4>(const SolverOptions&);
+extern template std::unique_ptr<SolverBackend<kDynamic>> MakeIpoptBackend<kDynamic>(
+    const SolverOptions&);
+
+}  // namespace cmglab::solvers
