@@ -2,6 +2,7 @@
 find_package(tomlplusplus REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
+find_package(Threads REQUIRED)
 find_package(benchmark REQUIRED)
 
 # Every .cpp under runner/ (a new experiment kind is one new file plus one registry row).
@@ -9,6 +10,8 @@ file(GLOB CMGLAB_RUNNER_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ru
 add_library(cmglab_experiments ${CMGLAB_RUNNER_SOURCES})
 target_include_directories(cmglab_experiments PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/runner)
 target_link_libraries(cmglab_experiments PUBLIC cmglab::core PRIVATE tomlplusplus::tomlplusplus benchmark::benchmark)
+# std::thread for the Monte Carlo sweep (runner/monte_carlo.cpp).
+target_link_libraries(cmglab_experiments PRIVATE Threads::Threads)
 target_compile_definitions(cmglab_experiments PRIVATE CMGLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 file(GLOB CMGLAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)

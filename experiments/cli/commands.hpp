@@ -14,5 +14,7 @@ Action AddEval(CLI::App& app);       // eval.cpp: one index at one configuration
 Action AddSteer(CLI::App& app);      // steer.cpp: one steering-law step, JSON
 Action AddRun(CLI::App& app);        // run.cpp: run one experiment TOML
 Action AddReproduce(CLI::App& app);  // run.cpp: every experiment under experiments/
+Action AddSweep(CLI::App& app);      // sweep.cpp: a Monte Carlo experiment, or one shard
+Action AddMerge(CLI::App& app);      // sweep.cpp: merge Monte Carlo shards
 
 }  // namespace cmglab::cli

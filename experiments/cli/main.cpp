@@ -1,4 +1,4 @@
-// cmglab — the command-line program: eval, steer, run, reproduce.
+// cmglab — the command-line program: eval, steer, run, reproduce, sweep, merge.
 // Bad input → one line "cmglab: error: …" on stderr, exit status 2, nothing on stdout.
 #include <iostream>
 
@@ -10,7 +10,8 @@ int main(int argc, char** argv) {
   using namespace cmglab::cli;
   CLI::App app{"cmglab: steering laws and singularity indices of control moment gyros"};
   app.require_subcommand(1);
-  std::vector<Action> actions = {AddEval(app), AddSteer(app), AddRun(app), AddReproduce(app)};
+  std::vector<Action> actions = {AddEval(app),      AddSteer(app), AddRun(app),
+                                 AddReproduce(app), AddSweep(app), AddMerge(app)};
   if (argc > 1 && argv[1][0] != '-') {
     std::string known;
     bool found = false;

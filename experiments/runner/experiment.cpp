@@ -18,6 +18,7 @@ const std::vector<Kind>& Kinds() {
   static const std::vector<Kind> k = {
       {"index_comparison", &RunIndexComparison},
       {"torque_generation", &RunTorqueGenerationExperiment},
+      {"monte_carlo", &RunMonteCarloExperiment},
   };
   return k;
 }

@@ -64,7 +64,8 @@ class SteeringTnlp final : public Ipopt::TNLP {
     return true;
   }
   bool eval_g(Index n, const Number* x, bool, Index, Number* g) override {
-    Eigen::Map<Vec3>(g) = problem_->F() * Eigen::Map<const VecN<N>>(x, n);
+    Eigen::Map<Vec3> gv(g);
+    gv.noalias() = problem_->F() * Eigen::Map<const VecN<N>>(x, n);
     return true;
   }
   bool eval_jac_g(Index n, const Number*, bool, Index, Index, Index* iRow, Index* jCol,

@@ -24,14 +24,16 @@ void EvalLogDet(IndexWorkspace<N>& ws, Order order, const IndexOptions& options,
   if (order == Order::kValue) return;
   const auto& F = ws.kin.F;
   const auto& H = ws.kin.H;
-  ws.Pfh.noalias() = F.transpose() * ws.adj * H;
+  ws.MH.noalias() = ws.adj * H;
+  ws.Pfh.noalias() = F.transpose() * ws.MH;
   // Scale 1/|A| unlimited, 1/Th when limited: ε V,i = (|A|/Th)(num/|A|) = num/Th.
   const double limited = out->epsilon < 1.0;
   const double denom = limited ? options.limiter_threshold : ws.det_eff;
   out->gradient = ws.Pfh.diagonal() / denom;
   if (order != Order::kHessian) return;
-  ws.Pff.noalias() = F.transpose() * ws.adj * F;
-  ws.Phh.noalias() = H.transpose() * ws.adj * H;
+  ws.MF.noalias() = ws.adj * F;
+  ws.Pff.noalias() = F.transpose() * ws.MF;
+  ws.Phh.noalias() = H.transpose() * ws.MH;
   const double d = std::max(det, 0.0);
   out->hessian = ws.Pfh.cwiseProduct(ws.Pfh.transpose()) + ws.Pff.cwiseProduct(ws.Phh);
   out->hessian.diagonal() += d * (ws.Pff.diagonal() - ws.Phh.diagonal());

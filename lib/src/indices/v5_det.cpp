@@ -16,21 +16,25 @@ void EvalDet(IndexWorkspace<N>& ws, Order order, const IndexOptions& options,
   if (order != Order::kValue) {
     const auto& F = ws.kin.F;
     const auto& H = ws.kin.H;
-    ws.Pfh.noalias() = F.transpose() * ws.adj * H;
+    ws.MH.noalias() = ws.adj * H;
+    ws.Pfh.noalias() = F.transpose() * ws.MH;
     out->gradient = ws.Pfh.diagonal();
     if (order == Order::kHessian) {
       const Mat3& A = ws.kin.A;
-      ws.Pff.noalias() = F.transpose() * ws.adj * F;
-      ws.Phh.noalias() = H.transpose() * ws.adj * H;
+      ws.MF.noalias() = ws.adj * F;
+      ws.Pff.noalias() = F.transpose() * ws.MF;
+      ws.Phh.noalias() = H.transpose() * ws.MH;
       ws.Cff.noalias() = F.transpose() * F;
       ws.Chh.noalias() = H.transpose() * H;
       ws.Cfh.noalias() = F.transpose() * H;
       // A-weighted Grams, reusing the scratch of the adjugate-weighted Pfh after its diagonal
       // was consumed above.
+      ws.MF.noalias() = A * F;
+      ws.MH.noalias() = A * H;
       MatN<N>& Afh = ws.Pfh;
-      Afh.noalias() = F.transpose() * A * H;
-      const MatN<N> Aff = F.transpose() * A * F;
-      const MatN<N> Ahh = H.transpose() * A * H;
+      Afh.noalias() = F.transpose() * ws.MH;
+      const MatN<N> Aff = F.transpose() * ws.MF;
+      const MatN<N> Ahh = H.transpose() * ws.MH;
       // tr(A,iA,j) = 2[(f_iᵀh_j)(f_jᵀh_i) + (f_iᵀf_j)(h_iᵀh_j)]
       // tr(A(A,iA,j + A,jA,i)) = 2 T_ij,
       // T_ij = (f_iᵀh_j)(f_jᵀAh_i) + (f_iᵀf_j)(h_iᵀAh_j) + (h_iᵀh_j)(f_iᵀAf_j) + (f_jᵀh_i)(f_iᵀAh_j)

@@ -16,7 +16,8 @@ void EvalGram(IndexWorkspace<N>& ws, Order order, const IndexOptions& options,
   if (order != Order::kValue) {
     const auto& F = ws.kin.F;
     const auto& H = ws.kin.H;
-    ws.Pfh.noalias() = F.transpose() * A * H;
+    ws.MH.noalias() = A * H;
+    ws.Pfh.noalias() = F.transpose() * ws.MH;
     out->gradient = -2.0 * ws.Pfh.diagonal();
     if (order == Order::kHessian) {
       ws.Cff.noalias() = F.transpose() * F;
@@ -24,8 +25,11 @@ void EvalGram(IndexWorkspace<N>& ws, Order order, const IndexOptions& options,
       ws.Cfh.noalias() = F.transpose() * H;
       out->hessian =
           2.0 * (ws.Cfh.cwiseProduct(ws.Cfh.transpose()) + ws.Cff.cwiseProduct(ws.Chh));
-      out->hessian.diagonal() += 2.0 * ((H.transpose() * A * H).diagonal() -
-                                        (F.transpose() * A * F).diagonal());
+      ws.MF.noalias() = A * F;
+      // Diagonals only: h_iᵀAh_i − f_iᵀAf_i.
+      out->hessian.diagonal() += 2.0 * (H.cwiseProduct(ws.MH).colwise().sum() -
+                                        F.cwiseProduct(ws.MF).colwise().sum())
+                                           .transpose();
     }
   }
   LimitGeneric(options, order, out);

@@ -90,7 +90,7 @@ void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
 }
 
 template <int N>
-SpacecraftRunResult RunSpacecraftControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
+SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
                                          const VecN<N>& gamma0, const Vec3& omega0,
                                          const SpacecraftRunOptions& o) {
   std::string error;
@@ -277,7 +277,7 @@ PrescribedRunResult RunPrescribedGimbals(
                                       const RateControlOptions&, double, const Vec3&,          \
                                       const VecN<N>&, const VecN<N>&, const VecN<N>&,          \
                                       ClosedLoopWorkspace<N>*, ClosedLoopEvaluation<N>*);      \
-  template SpacecraftRunResult RunSpacecraftControl<N>(                                        \
+  template SpacecraftRunResult RunRateControl<N>(                                        \
       const SteeringLaw<N>&, const SpacecraftModel<N>&, const VecN<N>&, const Vec3&,           \
       const SpacecraftRunOptions&);                                                            \
   template PrescribedRunResult RunPrescribedGimbals<N>(                                        \

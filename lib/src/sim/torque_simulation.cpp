@@ -51,7 +51,10 @@ TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<
     const SteerDiagnostics& d = r.diagnostics;
     s.b_indefinite_steps += d.b_indefinite;
     s.b_modified_steps += d.b_modified;
-    s.fallback_steps += d.fallback;
+    s.fallback_steps += d.fallback || d.solver.fallback;
+    s.solver_steps += d.solver_used;
+    s.solver_fallback_steps += d.solver.fallback;
+    s.solver_time_us += d.solver.time_us;
     s.limited_steps += d.epsilon < 1.0;
     s.rate_limited_steps += d.rate_limited;
     s.singular_steps += d.singular;

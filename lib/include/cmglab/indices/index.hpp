@@ -81,6 +81,7 @@ struct IndexWorkspace {
   // Gram matrices for the determinant and Frobenius indices.
   MatN<N> Pff, Phh, Pfh;  // Fᵀ M F, Hᵀ M H, Fᵀ M H with M = adj A (V3, V5) or A (V7)
   MatN<N> Cff, Chh, Cfh;  // Fᵀ F, Hᵀ H, Fᵀ H
+  Mat3N<N> MF, MH;        // M F and M H (evaluated once; nested lazy products would redo them)
   VecN<N> tmp_grad;       // scratch
 };
 

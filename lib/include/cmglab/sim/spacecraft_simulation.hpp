@@ -31,7 +31,7 @@
 //   cmglab::SpacecraftModel<4> m(cmglab::MakePyramid(4, cmglab::kDefaultSkew), {});
 //   auto law = cmglab::MakeSteeringLaw<4>(o);
 //   cmglab::SpacecraftRunOptions ro;                 // Δt = 0.1 s, 200 s, τ_i and γ̈ "previous"
-//   auto r = cmglab::RunSpacecraftControl<4>(*law, m, gamma0, omega0, ro);
+//   auto r = cmglab::RunRateControl<4>(*law, m, gamma0, omega0, ro);
 #pragma once
 
 #include <functional>
@@ -153,7 +153,7 @@ struct SpacecraftRunResult {
 
 // Throws std::invalid_argument for invalid options or sizes.
 template <int N>
-SpacecraftRunResult RunSpacecraftControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
+SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
                                          const VecN<N>& gamma0, const Vec3& omega0,
                                          const SpacecraftRunOptions& options);
 

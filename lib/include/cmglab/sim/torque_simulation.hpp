@@ -45,9 +45,14 @@ struct TorqueRunStats {
   double max_rate_norm = 0;
   double min_sigma3 = 0;
   double max_index_value = 0;
+  // fallback_steps: the pseudo-inverse replaced the law, or eq. (7) replaced a failed solve.
   long b_indefinite_steps = 0, b_modified_steps = 0, fallback_steps = 0, limited_steps = 0,
        rate_limited_steps = 0, singular_steps = 0;
   long nonfinite_steps = 0;  // steps whose index value or κ was +∞ (reported, not averaged)
+  // Solver back-ends (eq. 8): steps a back-end solved, steps it fell back to eq. (7) (also counted
+  // in fallback_steps), and the summed wall time of its solves in µs (not bit-reproducible).
+  long solver_steps = 0, solver_fallback_steps = 0;
+  double solver_time_us = 0;
   Eigen::VectorXd final_gamma;
   double seconds = 0;  // wall time of the loop (not bit-reproducible)
 };

@@ -1,0 +1,33 @@
+// The NLopt 2.7 back-end for eq. (8).
+//
+// Formulation: the NLP as written, over γ̇ ∈ ℝᴺ with the vector equality constraint
+// F γ̇ − u = 0 (one nlopt mconstraint of dimension 3 with its constant Jacobian F). Algorithms
+// (SolverOptions::nlopt_algorithm):
+//   slsqp  (default) LD_SLSQP — sequential quadratic programming with a BFGS Hessian, which
+//          satisfies the linear constraints to rounding in every QP subproblem; on this tiny dense
+//          problem with a well-conditioned objective (∇²φ ≈ W) it converges in a few iterations.
+//   auglag AUGLAG_EQ around LD_LBFGS — penalises F γ̇ = u in an augmented Lagrangian and solves
+//          unconstrained sub-problems; for comparison (slower, constraint met only to its
+//          tolerance).
+// Options: xtol_rel = SolverOptions::tolerance (ftol off), the constraint tolerance per component,
+// maxeval = max_iterations + 1 — NLopt counts objective evaluations, not iterations: the start
+// costs one evaluation and SLSQP takes about one per iteration. SolverSummary::iterations is the
+// number of evaluations. A non-finite objective stops the solve (force_stop → kNonFinite).
+//
+// The public header names no NLopt type; NLopt is linked privately (target cmglab_solver_nlopt).
+#pragma once
+
+#include <memory>
+
+#include "cmglab/steering/solver.hpp"
+
+namespace cmglab::solvers {
+
+template <int N>
+std::unique_ptr<SolverBackend<N>> MakeNloptBackend(const SolverOptions& options);
+
+extern template std::unique_ptr<SolverBackend<4>> MakeNloptBackend<4>(const SolverOptions&);
+extern template std::unique_ptr<SolverBackend<kDynamic>> MakeNloptBackend<kDynamic>(
+    const SolverOptions&);
+
+}  // namespace cmglab::solvers
