@@ -9,3 +9,10 @@ endfunction()
 
 cmglab_add_benchmark(indices_benchmark indices_benchmark.cpp)
 cmglab_add_benchmark(steering_benchmark steering_benchmark.cpp)
+
+# Solver back-ends (eq. 8): time per warm-started step, analytic law alongside.
+if(TARGET cmglab_solvers)
+  cmglab_add_benchmark(solvers_benchmark solvers_benchmark.cpp)
+  target_link_libraries(solvers_benchmark PRIVATE cmglab_solvers)
+endif()
+cmglab_add_benchmark(spacecraft_benchmark spacecraft_benchmark.cpp)

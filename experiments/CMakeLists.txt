@@ -13,9 +13,12 @@ target_link_libraries(cmglab_experiments PUBLIC cmglab::core PRIVATE tomlplusplu
 # std::thread for the Monte Carlo sweep (runner/monte_carlo.cpp).
 target_link_libraries(cmglab_experiments PRIVATE Threads::Threads)
 target_compile_definitions(cmglab_experiments PRIVATE CMGLAB_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# Solver back-ends of eq. (8) (solvers/; registered by cmglab::solvers::RegisterAll()).
+target_link_libraries(cmglab_experiments PUBLIC cmglab_solvers)
 
 file(GLOB CMGLAB_CLI_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/cli/*.cpp)
 add_executable(cmglab ${CMGLAB_CLI_SOURCES})
 target_link_libraries(cmglab PRIVATE cmglab_experiments CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(cmglab PRIVATE cmglab_solvers)
 # The program sits at the top of the build tree: build/cmglab.
 set_target_properties(cmglab PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})

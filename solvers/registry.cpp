@@ -77,14 +77,12 @@ std::unique_ptr<SolverBackend<N>> MakeBackend(const std::string& name,
 void RegisterAll() {
   for (const auto& e : Entries()) {
     const std::string name = e.name;
-    RegisterSteeringBackend(
-        {name, [name](const LawOptions& o) { return MakeLaw<4>(name, o); },
-         [name](const LawOptions& o) { return MakeLaw<kDynamic>(name, o); }});
+    RegisterSteeringBackend({name, [name](const LawOptions& o) { return MakeLaw<4>(name, o); },
+                             [name](const LawOptions& o) { return MakeLaw<kDynamic>(name, o); }});
   }
 }
 
-template std::unique_ptr<SolverBackend<4>> MakeBackend<4>(const std::string&,
-                                                          const SolverOptions&);
+template std::unique_ptr<SolverBackend<4>> MakeBackend<4>(const std::string&, const SolverOptions&);
 template std::unique_ptr<SolverBackend<kDynamic>> MakeBackend<kDynamic>(const std::string&,
                                                                         const SolverOptions&);
 

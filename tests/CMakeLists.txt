@@ -32,3 +32,20 @@ cmglab_add_test(cli_test cli_test.cpp LIBS cmglab_experiments nlohmann_json::nlo
 target_compile_definitions(cli_test PRIVATE CMGLAB_BINARY="$<TARGET_FILE:cmglab>"
                                             CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 add_dependencies(cli_test cmglab)
+
+# Solver back-ends (eq. 8): tests/solvers.
+if(TARGET cmglab_solvers)
+  add_subdirectory(solvers)
+endif()
+
+# Monte Carlo benchmark (experiments/runner/monte_carlo.cpp): determinism, shards, statistics.
+cmglab_add_test(monte_carlo_test monte_carlo_test.cpp LIBS cmglab_experiments)
+target_compile_definitions(monte_carlo_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Spacecraft rate control with CMGs (paper §2.2, §4.3): dynamics, hot path, experiment, claims.
+cmglab_add_test(spacecraft_dynamics_test spacecraft_dynamics_test.cpp)
+cmglab_add_test(spacecraft_hot_path_test spacecraft_hot_path_test.cpp)
+cmglab_add_test(spacecraft_experiment_test spacecraft_experiment_test.cpp LIBS cmglab_experiments)
+target_compile_definitions(spacecraft_experiment_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cmglab_add_test(spacecraft_claims_test spacecraft_claims_test.cpp LIBS cmglab_experiments)
+target_compile_definitions(spacecraft_claims_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

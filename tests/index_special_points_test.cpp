@@ -193,7 +193,14 @@ TEST_P(RepeatedSingularValueTest, IndependentOfTheDecompositionBasis) {
     IndexWorkspace<4> ws;
     IndexResult<4> base, r;
     EvaluateIndex<4>(id_, opt, model, VecN<4>(gamma_), Order::kHessian, &ws, &base);
-    auto expect_same = [&](const IndexResult<4>& x, const Eigen::Matrix4d& P, const std::string& w) {
+    // The first vector of the repeated pair as the library's eigen-solver chose it (ws.X, in the
+    // unrotated body frame); the test is only meaningful if many variants get a different one.
+    const Eigen::Vector3d x_base = ws.X.col(point_.first);
+    int other_basis = 0;
+    auto expect_same = [&](const IndexResult<4>& x, const Eigen::Matrix4d& P, const std::string& w,
+                           const Eigen::Matrix3d& body = Eigen::Matrix3d::Identity()) {
+      const Eigen::Vector3d xv = body.transpose() * ws.X.col(point_.first);
+      if (std::min((xv - x_base).norm(), (xv + x_base).norm()) > 1e-6) ++other_basis;
       EXPECT_NEAR(x.value, base.value, 1e-12 * std::max(1.0, std::abs(base.value))) << w;
       EXPECT_LE(RelError(x.gradient, P * base.gradient), 1e-12)
           << w << ": " << Vec(x.gradient) << " vs " << Vec(P * base.gradient);
@@ -226,8 +233,9 @@ TEST_P(RepeatedSingularValueTest, IndependentOfTheDecompositionBasis) {
       ws.kin.F = R * ws.kin.F;
       ws.kin.A = ws.kin.F * ws.kin.F.transpose();
       EvaluateIndexOnKinematics<4>(id_, opt, Order::kHessian, &ws, &r);
-      expect_same(r, Eigen::Matrix4d::Identity(), ToString(mode) + " body rotation");
+      expect_same(r, Eigen::Matrix4d::Identity(), ToString(mode) + " body rotation", R);
     }
+    EXPECT_GT(other_basis, 10) << "the eigen-solver returned the same basis every time";
   }
 }
 

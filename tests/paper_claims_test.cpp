@@ -96,11 +96,32 @@ TEST_F(IndexComparisonClaims, V4AndV5MoveAlike) {
   EXPECT_GT(s, 0.95);
 }
 
+// The repository's torque_generation.toml with the solver back-end cases dropped (the claims are
+// about the analytic laws; the back-ends have their own tests), every other key unchanged.
+std::string AnalyticCasesOnly(const std::string& toml) {
+  const size_t start = toml.find("cases = [");
+  const size_t end = toml.find(']', start);
+  if (start == std::string::npos || end == std::string::npos) return toml;
+  std::string list = "cases = [";
+  size_t p = start;
+  while ((p = toml.find('"', p)) != std::string::npos && p < end) {
+    const size_t q = toml.find('"', p + 1);
+    const std::string name = toml.substr(p + 1, q - p - 1);
+    const bool backend = name.ends_with("-ceres") || name.ends_with("-ipopt") || name.ends_with("-nlopt");
+    if (!backend) list += "\"" + name + "\", ";
+    p = q + 1;
+  }
+  list += "]";
+  return toml.substr(0, start) + list + toml.substr(end + 1);
+}
+
 class TorqueGenerationClaims : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     tmp_ = new TempDir("claims42");
-    RunExperimentFile((ExperimentsDir() / "torque_generation.toml").string(), Quiet(tmp_->path()));
+    const auto file = tmp_->path() / "torque_generation.toml";
+    WriteFile(file, AnalyticCasesOnly(ReadFile(ExperimentsDir() / "torque_generation.toml")));
+    RunExperimentFile(file.string(), Quiet(tmp_->path()));
     summary_ = new Csv(ReadCsv(tmp_->path() / "torque_generation" / "summary.csv"));
   }
   static void TearDownTestSuite() {

@@ -4,10 +4,12 @@
 
 #include "../runner/config.hpp"
 #include "cli_util.hpp"
+#include "cmglab/solvers/registry.hpp"
 #include "commands.hpp"
 
 int main(int argc, char** argv) {
   using namespace cmglab::cli;
+  cmglab::solvers::RegisterAll();  // the compiled solver back-ends of eq. (8), by name
   CLI::App app{"cmglab: steering laws and singularity indices of control moment gyros"};
   app.require_subcommand(1);
   std::vector<Action> actions = {AddEval(app),      AddSteer(app), AddRun(app),

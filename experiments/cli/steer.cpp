@@ -1,6 +1,7 @@
 // cmglab steer --law lee --index V3 --gamma-deg g1,g2,g3,g4 --torque u1,u2,u3 [--beta-deg B]
 //   [--array …] [--c 0.001] [--rho 1] [--th 0.1] [--hessian exact|paper] [--time t]
-//   [--rate-limit r] [--floor] [--backend analytic|…]
+//   [--rate-limit r] [--floor] [--backend analytic|ceres|ipopt|nlopt [--problem full|model]]
+// A solver back-end solves eq. (8) (exact Hessian); the JSON then has a "solver" object.
 #include <iostream>
 #include <numbers>
 
@@ -35,8 +36,11 @@ Action AddSteer(CLI::App& app) {
   cmd->add_option("--time", a->time, "time t (gsr dither), default 0");
   cmd->add_option("--rate-limit", a->rate_limit, "max |rate_i| (default off)");
   cmd->add_flag("--floor", a->floor, "eigenvalue floor on an indefinite B (lee)");
-  cmd->add_option("--backend", a->backend, "analytic or a compiled solver back-end");
-  cmd->add_option("--problem", a->problem, "full | model (solver back-ends)");
+  cmd->add_option("--backend", a->backend,
+                  "analytic (eq. 7) or a compiled solver back-end of eq. (8): ceres, ipopt, nlopt");
+  cmd->add_option("--problem", a->problem,
+                  "full | model: eq. (8) as written or its quadratic model (solver back-ends; "
+                  "default full)");
   return [cmd, a]() -> int {
     if (!*cmd) return -1;
     LawOptions o;
@@ -49,7 +53,13 @@ Action AddSteer(CLI::App& app) {
     if (!a->rate_limit.empty()) o.rate_limit = ParseNumber("--rate-limit", a->rate_limit);
     o.b_eigenvalue_floor = a->floor;
     o.backend = a->backend;
-    if (!a->problem.empty()) throw UsageError("--problem needs a solver back-end (none compiled in yet)");
+    if (!a->problem.empty()) {
+      if (a->backend == "analytic")
+        throw UsageError("--problem needs a solver back-end (--backend ceres|ipopt|nlopt)");
+      if (a->problem != "full" && a->problem != "model")
+        throw UsageError("--problem: expected full or model, got '" + a->problem + "'");
+      o.problem = a->problem;
+    }
     const double t = a->time.empty() ? 0.0 : ParseNumber("--time", a->time);
     double beta = kDefaultSkew;
     if (!a->beta_deg.empty()) beta = ParseNumber("--beta-deg", a->beta_deg) * std::numbers::pi / 180;
@@ -66,7 +76,7 @@ Action AddSteer(CLI::App& app) {
     nlohmann::ordered_json j;
     j["law"] = o.law;
     j["index"] = ToString(o.index);
-    j["hessian_mode"] = ToString(o.hessian);
+    j["hessian_mode"] = ToString(law->options().hessian);  // back-ends use the exact one
     j["backend"] = o.backend;
     j["gimbal_rates"] = Vector(r.rates);
     j["torque"] = Vector(r.torque);
@@ -77,6 +87,17 @@ Action AddSteer(CLI::App& app) {
                         {"epsilon", Num(d.epsilon)},      {"sr_lambda", Num(d.sr_lambda)},
                         {"fallback", d.fallback},         {"rate_limited", d.rate_limited},
                         {"singular", d.singular}};
+    if (d.solver_used) {
+      const SolverSummary& s = d.solver;
+      j["solver"] = {{"backend", o.backend},
+                     {"problem", law->options().problem},
+                     {"status", ToString(s.termination)},
+                     {"iterations", s.iterations},
+                     {"objective", Num(s.objective)},
+                     {"constraint_residual", Num(s.constraint_residual)},
+                     {"time_us", Num(s.time_us)},
+                     {"fallback", s.fallback}};
+    }
     std::cout << j.dump() << std::endl;
     return 0;
   };

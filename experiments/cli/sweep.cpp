@@ -24,7 +24,8 @@ struct SweepArgs {
 
 void PrintSweepReport(const ExperimentReport& rep) {
   std::cerr << "cmglab: " << rep.kind << ": wrote " << rep.dir.string() << std::endl;
-  for (const auto& n : rep.notes) std::cerr << "cmglab: " << rep.kind << ": note: " << n << std::endl;
+  for (const auto& n : rep.notes)
+    std::cerr << "cmglab: " << rep.kind << ": note: " << n << std::endl;
 }
 }  // namespace
 

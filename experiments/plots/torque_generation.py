@@ -69,3 +69,43 @@ if __name__ == "__main__":
     panel_figure(out, fig4, "fig4_limited.png", "Fig. 4: limited indices (eq. 22, Th = 0.1)")
     if everything:
         comparison(out, everything)
+
+
+def backends_figure(out, cases):
+    """fig_backends.png: per index V1-V3, the analytic law (eq. 7, exact Hessian: lee-Vk-exact, or
+    lee-Vk where the paper's mode is exact) against eq. (8) solved by each solver back-end
+    (lee-Vk-ceres, -ipopt, -nlopt): torque error and condition number."""
+    rows = []
+    for v in ["V1", "V2", "V3"]:
+        solved = [c for c in (f"lee-{v}-{b}" for b in ["ceres", "ipopt", "nlopt"]) if c in cases]
+        ref = next((c for c in (f"lee-{v}-exact", f"lee-{v}") if c in cases), None)
+        if solved:
+            rows.append((v, ref, solved))
+    if not rows:
+        return
+    fig, axes = plt.subplots(len(rows), 2, figsize=(12, 2.8 * len(rows)), squeeze=False, sharex=True)
+    for row, (v, ref, solved) in enumerate(rows):
+        for i, case in enumerate(([ref] if ref else []) + solved):
+            d = read(f"{out}/series_{case}.csv")
+            analytic = case == ref
+            style = "-" if analytic else ["--", "-.", ":"][i % 3]
+            label = f"{case} (analytic)" if analytic else case
+            width = 1.2 if analytic else 0.8
+            axes[row][0].plot(d["t"], d["torque_error"], style, linewidth=width, label=label)
+            axes[row][1].plot(d["t"], d["condition_number"], style, linewidth=width, label=label)
+        axes[row][0].set_ylabel(f"{v}\ntorque error")
+        axes[row][1].set_ylabel("condition number")
+        for ax in axes[row]:
+            ax.set_yscale("log")
+            ax.grid(True, alpha=0.3)
+        axes[row][0].legend(fontsize=7)
+    axes[-1][0].set_xlabel("t [s]")
+    axes[-1][1].set_xlabel("t [s]")
+    fig.suptitle("Analytic eq. (7) vs eq. (8) solved by each back-end (problem full, exact Hessian)")
+    fig.tight_layout()
+    fig.savefig(f"{out}/fig_backends.png", dpi=100)
+    plt.close(fig)
+
+
+if __name__ == "__main__":
+    backends_figure(sys.argv[1], split(sys.argv[4]))

@@ -241,7 +241,7 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
           {"", sc_num("I1", law, "max_condition_number")},
           {"", sc_num("I2", law, "max_rate_norm")},
           {"", sc_num("I2", law, "max_condition_number")},
-          {"", mc.Number({{"case", law}}, "median_max_torque_error")}},
+          {"", mc.Number({{"case", law}}, "max_torque_error_median")}},
          law);
   }
 

@@ -19,6 +19,7 @@ const std::vector<Kind>& Kinds() {
       {"index_comparison", &RunIndexComparison},
       {"torque_generation", &RunTorqueGenerationExperiment},
       {"monte_carlo", &RunMonteCarloExperiment},
+      {"spacecraft_control", &RunSpacecraftControl},
   };
   return k;
 }

@@ -52,6 +52,7 @@ std::vector<std::pair<std::string, LawOptions>> ReadCases(const ConfigTable& roo
 ExperimentReport RunIndexComparison(const Config&, const ExperimentContext&);
 ExperimentReport RunTorqueGenerationExperiment(const Config&, const ExperimentContext&);
 ExperimentReport RunMonteCarloExperiment(const Config&, const ExperimentContext&);
+ExperimentReport RunSpacecraftControl(const Config&, const ExperimentContext&);
 
 void Log(const ExperimentContext& ctx, const std::string& line);
 

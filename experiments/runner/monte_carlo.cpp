@@ -29,144 +29,9 @@
 namespace cmglab {
 namespace mc {
 
-// ---------------------------------------------------------------------------------------------
-// Random streams
-
-uint64_t Mix64(uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
-uint64_t SplitMix64::Next() { return Mix64(state_ += 0x9e3779b97f4a7c15ULL); }
-double SplitMix64::Uniform() { return static_cast<double>(Next() >> 11) * 0x1.0p-53; }
-double SplitMix64::Uniform(double lo, double hi) { return lo + (hi - lo) * Uniform(); }
-uint64_t SplitMix64::Below(uint64_t n) {
-  return static_cast<uint64_t>((static_cast<unsigned __int128>(Next()) * n) >> 64);
-}
-
-uint64_t StreamSeed(uint64_t seed, Stream purpose, uint64_t index) {
-  return Mix64(Mix64(Mix64(seed) ^ static_cast<uint64_t>(purpose)) ^ index);
-}
-
-// ---------------------------------------------------------------------------------------------
-// Statistics
-
 namespace {
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
-// a + f(b − a), exact at f = 0 and for a = b (also when both are ±∞).
-double Lerp(double a, double b, double f) { return (f == 0 || a == b) ? a : a + f * (b - a); }
-
-std::vector<double> WithoutNaN(std::vector<double> x) {
-  std::erase_if(x, [](double v) { return std::isnan(v); });
-  return x;
-}
-
-// Type-7 median of a non-empty NaN-free buffer (reorders it); the same arithmetic as Quantile.
-double MedianInPlace(std::vector<double>* x) {
-  const size_t n = x->size(), k = (n - 1) / 2;
-  std::nth_element(x->begin(), x->begin() + k, x->end());
-  const double a = (*x)[k];
-  if (n % 2) return a;
-  return Lerp(a, *std::min_element(x->begin() + k + 1, x->end()), 0.5);
-}
-
-double MeanOf(const std::vector<double>& x) {
-  double s = 0;
-  for (double v : x) s += v;
-  return s / static_cast<double>(x.size());
-}
 }  // namespace
-
-double Quantile(std::vector<double> x, double p) {
-  x = WithoutNaN(std::move(x));
-  if (x.empty()) return kNaN;
-  std::sort(x.begin(), x.end());
-  const double h = static_cast<double>(x.size() - 1) * p;
-  const size_t lo = static_cast<size_t>(std::floor(h));
-  const size_t hi = std::min(lo + 1, x.size() - 1);
-  return Lerp(x[lo], x[hi], h - static_cast<double>(lo));
-}
-
-double Median(std::vector<double> x) { return Quantile(std::move(x), 0.5); }
-
-Interval BootstrapInterval(const std::vector<double>& x0, Statistic statistic, int resamples,
-                           double confidence, uint64_t seed) {
-  if (resamples < 1) throw std::invalid_argument("bootstrap: need at least one resample");
-  if (!(confidence > 0 && confidence < 1))
-    throw std::invalid_argument("bootstrap: confidence must be in (0, 1)");
-  const std::vector<double> x = WithoutNaN(x0);
-  if (x.empty()) return {kNaN, kNaN};
-  const size_t n = x.size();
-  std::vector<double> boot(resamples), buf(n);
-  for (int b = 0; b < resamples; ++b) {
-    SplitMix64 rng(StreamSeed(seed, Stream::kBootstrap, static_cast<uint64_t>(b)));
-    for (size_t i = 0; i < n; ++i) buf[i] = x[rng.Below(n)];
-    boot[b] = statistic == Statistic::kMedian ? MedianInPlace(&buf) : MeanOf(buf);
-  }
-  const double tail = (1 - confidence) / 2;
-  return {Quantile(boot, tail), Quantile(boot, 1 - tail)};
-}
-
-WilcoxonResult WilcoxonSignedRank(const std::vector<double>& x, const std::vector<double>& y) {
-  if (x.size() != y.size())
-    throw std::invalid_argument("Wilcoxon signed-rank test: paired samples of sizes " +
-                                std::to_string(x.size()) + " and " + std::to_string(y.size()));
-  WilcoxonResult r;
-  std::vector<double> d, absd;
-  for (size_t i = 0; i < x.size(); ++i) {
-    const double di = x[i] - y[i];
-    if (std::isnan(di)) continue;  // a NaN, or ∞ − ∞
-    if (di == 0) {
-      ++r.zeros;
-      continue;
-    }
-    d.push_back(di);
-    absd.push_back(std::abs(di));
-  }
-  r.n = static_cast<long>(d.size());
-  if (r.n == 0) return r;
-  const std::vector<double> rank = stats::Ranks(absd);  // average ranks for ties
-  for (size_t i = 0; i < d.size(); ++i) {
-    if (d[i] > 0) {
-      r.w_plus += rank[i];
-      ++r.positive;
-    } else {
-      r.w_minus += rank[i];
-      ++r.negative;
-    }
-  }
-  std::sort(absd.begin(), absd.end());
-  double ties = 0;  // Σ (t³ − t) over groups of equal |d|
-  for (size_t i = 0; i < absd.size();) {
-    size_t j = i;
-    while (j < absd.size() && absd[j] == absd[i]) ++j;
-    const double t = static_cast<double>(j - i);
-    ties += t * t * t - t;
-    i = j;
-  }
-  const double n = static_cast<double>(r.n);
-  const double mean = n * (n + 1) / 4;
-  const double var = n * (n + 1) * (2 * n + 1) / 24 - ties / 48;
-  r.z = (r.w_plus - mean) / std::sqrt(var);
-  r.p = std::erfc(std::abs(r.z) / std::numbers::sqrt2);
-  return r;
-}
-
-std::vector<double> HolmAdjust(const std::vector<double>& p) {
-  const size_t k = p.size();
-  std::vector<size_t> order(k);
-  for (size_t i = 0; i < k; ++i) order[i] = i;
-  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return p[a] < p[b]; });
-  std::vector<double> adjusted(k);
-  double running = 0;
-  for (size_t i = 0; i < k; ++i) {
-    running = std::max(running, std::min(1.0, static_cast<double>(k - i) * p[order[i]]));
-    adjusted[order[i]] = running;
-  }
-  return adjusted;
-}
 
 ShardSpec ParseShardSpec(const std::string& text) {
   auto bad = [&](const std::string& why) -> ShardSpec {
@@ -329,11 +194,10 @@ RunStart DrawStart(const Settings& s, const ArrayModel<kDynamic>& model, long ru
     st.condition_number = r.condition_number;
     if (s.max_start_condition == 0 || r.condition_number <= s.max_start_condition) return st;
   }
-  throw std::runtime_error("monte_carlo: run " + std::to_string(run) +
-                           ": no start with condition number <= " +
-                           FormatNumber(s.max_start_condition) + " in " +
-                           std::to_string(s.max_attempts) +
-                           " draws (raise start.max_attempts or start.max_condition_number)");
+  throw std::runtime_error(
+      "monte_carlo: run " + std::to_string(run) + ": no start with condition number <= " +
+      FormatNumber(s.max_start_condition) + " in " + std::to_string(s.max_attempts) +
+      " draws (raise start.max_attempts or start.max_condition_number)");
 }
 
 // What runs.csv holds per (case, run).
@@ -438,12 +302,18 @@ Table Compute(const Settings& s, const std::vector<long>& mine, int threads,
 // runs.csv: write and read back
 
 std::vector<std::string> RunsHeader(const Settings& s) {
-  std::vector<std::string> h = {"run",           "case",
-                                "max_torque_error", "rms_torque_error",
-                                "min_sigma3",    "max_rate_norm",
-                                "max_condition_number", "condition_exceeded",
-                                "fallback_steps", "b_indefinite_steps",
-                                "infinite_steps", "start_condition_number"};
+  std::vector<std::string> h = {"run",
+                                "case",
+                                "max_torque_error",
+                                "rms_torque_error",
+                                "min_sigma3",
+                                "max_rate_norm",
+                                "max_condition_number",
+                                "condition_exceeded",
+                                "fallback_steps",
+                                "b_indefinite_steps",
+                                "infinite_steps",
+                                "start_condition_number"};
   for (int i = 1; i <= s.array.size(); ++i) h.push_back("gamma0_" + std::to_string(i));
   return h;
 }
@@ -628,7 +498,8 @@ ExperimentReport WriteResults(const Settings& s, const Table& t, const Experimen
     for (const Metric& mt : kMetrics) {
       const std::vector<double> v = column(c, mt.field);
       const double med = Median(v);
-      const Interval ci = BootstrapInterval(v, Statistic::kMedian, s.bootstrap, s.confidence, s.seed);
+      const Interval ci =
+          BootstrapInterval(v, Statistic::kMedian, s.bootstrap, s.confidence, s.seed);
       const double worst = mt.larger_is_better ? Quantile(v, 0) : Quantile(v, 1);
       for (double x : {med, ci.lo, ci.hi, Quantile(v, 0.25), Quantile(v, 0.75), worst})
         cells.push_back(FormatNumber(x));
@@ -646,7 +517,8 @@ ExperimentReport WriteResults(const Settings& s, const Table& t, const Experimen
       inf_runs += x.infinite_steps > 0;
     }
     const double frac = MeanOf(exceeded);
-    const Interval fci = BootstrapInterval(exceeded, Statistic::kMean, s.bootstrap, s.confidence, s.seed);
+    const Interval fci =
+        BootstrapInterval(exceeded, Statistic::kMean, s.bootstrap, s.confidence, s.seed);
     for (double x : {frac, fci.lo, fci.hi}) cells.push_back(FormatNumber(x));
     for (long x : {fallback_runs, fallback_steps, indef_runs, indef_steps, inf_runs})
       cells.push_back(std::to_string(x));
@@ -660,8 +532,7 @@ ExperimentReport WriteResults(const Settings& s, const Table& t, const Experimen
 
   // pairwise.csv: every metric, every pair (a, b) with a before b in the case list.
   CsvWriter pairwise({"metric", "case_a", "case_b", "pairs", "ties", "a_smaller", "a_larger",
-                      "median_difference", "w_plus", "z", "p", "p_holm", "significant",
-                      "better"});
+                      "median_difference", "w_plus", "z", "p", "p_holm", "significant", "better"});
   std::string matrices;
   for (const Metric& mt : kMetrics) {
     std::vector<std::vector<double>> cols;
@@ -720,22 +591,24 @@ ExperimentReport WriteResults(const Settings& s, const Table& t, const Experimen
       << "; torque error e_k = |F(gamma_{k+1}) rate_k - u^c(t_k)|, statistics over every step. "
       << "Starts: gimbal angles uniform in [" << FormatNumber(s.angle.lo * 180 / std::numbers::pi)
       << ", " << FormatNumber(s.angle.hi * 180 / std::numbers::pi) << "] deg"
-      << (s.max_start_condition > 0
-              ? ", redrawn while the condition number exceeds " + FormatNumber(s.max_start_condition)
-              : std::string())
+      << (s.max_start_condition > 0 ? ", redrawn while the condition number exceeds " +
+                                          FormatNumber(s.max_start_condition)
+                                    : std::string())
       << ". Torque: u_k(t) = sum of " << s.terms << " terms a sin(w t + phi) per axis, a in ["
       << FormatNumber(s.amplitude.lo) << ", " << FormatNumber(s.amplitude.hi) << "], w in ["
-      << FormatNumber(s.frequency.lo) << ", " << FormatNumber(s.frequency.hi)
-      << "] rad/s, phi in [" << FormatNumber(s.phase.lo * 180 / std::numbers::pi) << ", "
+      << FormatNumber(s.frequency.lo) << ", " << FormatNumber(s.frequency.hi) << "] rad/s, phi in ["
+      << FormatNumber(s.phase.lo * 180 / std::numbers::pi) << ", "
       << FormatNumber(s.phase.hi * 180 / std::numbers::pi) << "] deg, uniform. Seed " << s.seed
       << " (SplitMix64 streams per run).\n\n"
       << "## Per case\n\n"
       << "Medians over the runs with " << pct << " percentile-bootstrap confidence intervals ("
-      << s.bootstrap << " resamples, type-7 quantiles); 'kappa > " << FormatNumber(s.condition_threshold)
+      << s.bootstrap << " resamples, type-7 quantiles); 'kappa > "
+      << FormatNumber(s.condition_threshold)
       << "' is the fraction of runs whose condition number exceeded "
       << FormatNumber(s.condition_threshold)
       << " at some step (bootstrap CI of the mean); fallback and indefinite-B columns count the "
-         "runs with at least one such step. Full numbers (quartiles, worst run, step counts) are in "
+         "runs with at least one such step. Full numbers (quartiles, worst run, step counts) are "
+         "in "
          "summary.csv, every run in runs.csv.\n\n";
   std::vector<std::string> mdh = {"case"};
   for (const Metric& mt : kMetrics) mdh.push_back(mt.label);
@@ -749,7 +622,11 @@ ExperimentReport WriteResults(const Settings& s, const Table& t, const Experimen
       << nc * (nc - 1) / 2
       << " pairs of each metric (family-wise error rate alpha = " << FormatNumber(s.alpha)
       << " per metric). 'better': the row's case is significantly better than the column's; "
-         "'·': no significant difference. Statistics and p-values in pairwise.csv.\n"
+         "'·': no significant difference. Statistics and p-values in pairwise.csv. The "
+         "signed-rank test weighs each paired difference by its size: a few runs in which one "
+         "case fails badly can outweigh many runs in which it is slightly worse, so a verdict can "
+         "go against the medians above; a_smaller and a_larger in pairwise.csv count the runs "
+         "each case of the pair wins.\n"
       << matrices;
   if (!s.skipped.empty()) {
     mdt << "\nSkipped cases:\n";
@@ -777,16 +654,19 @@ ExperimentReport Sweep(const Settings& s, const std::string& toml_text,
   if (o.shard && (o.shard->count < 1 || o.shard->index < 1 || o.shard->index > o.shard->count))
     throw std::invalid_argument("bad shard " + std::to_string(o.shard->index) + "/" +
                                 std::to_string(o.shard->count));
-  const int threads =
-      o.threads > 0 ? o.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const int threads = o.threads > 0
+                          ? o.threads
+                          : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   std::vector<long> mine;
   for (long r = 0; r < s.runs; ++r)
     if (!o.shard || InShard(r, *o.shard)) mine.push_back(r);
   std::ostringstream line;
   line << "monte_carlo: " << mine.size() << " runs";
-  if (o.shard) line << " (shard " << o.shard->index << "/" << o.shard->count << " of " << s.runs << ")";
-  line << " × " << s.cases.size() << " cases, " << FormatNumber(s.sim.duration) << " s at dt = "
-       << FormatNumber(s.sim.dt) << ", on " << threads << " thread" << (threads > 1 ? "s" : "");
+  if (o.shard)
+    line << " (shard " << o.shard->index << "/" << o.shard->count << " of " << s.runs << ")";
+  line << " × " << s.cases.size() << " cases, " << FormatNumber(s.sim.duration)
+       << " s at dt = " << FormatNumber(s.sim.dt) << ", on " << threads << " thread"
+       << (threads > 1 ? "s" : "");
   Log(ctx, line.str());
   const Table t = Compute(s, mine, threads, ctx);
 
@@ -799,9 +679,10 @@ ExperimentReport Sweep(const Settings& s, const std::string& toml_text,
     out.WriteText("shard.toml",
                   "# Written by `cmglab sweep --shard`: this folder holds the runs r of "
                   "experiment.toml with r mod shards + 1 = shard.\n"
-                  "shard = " + std::to_string(o.shard->index) + "\nshards = " +
-                      std::to_string(o.shard->count) + "\nquick = " +
-                      (s.quick ? "true" : "false") + "\n");
+                  "shard = " +
+                      std::to_string(o.shard->index) +
+                      "\nshards = " + std::to_string(o.shard->count) +
+                      "\nquick = " + (s.quick ? "true" : "false") + "\n");
     ExperimentReport rep{"monte_carlo", out.final_path(), {}};
     for (const auto& k : s.skipped) rep.notes.push_back("skipped case " + k);
     out.Commit();
@@ -812,7 +693,8 @@ ExperimentReport Sweep(const Settings& s, const std::string& toml_text,
   for (long r = 0; r < s.runs; ++r) all[r] = r;
   Table parsed = EmptyTable(s);
   std::vector<char> seen(s.cases.size() * s.runs, 0);
-  ParseRuns(RunsCsv(s, t, all), "runs.csv", s, [](long) { return true; }, &parsed, &seen);
+  ParseRuns(
+      RunsCsv(s, t, all), "runs.csv", s, [](long) { return true; }, &parsed, &seen);
   CheckComplete(s, seen, "runs.csv");
   return WriteResults(s, parsed, ctx);
 }
@@ -875,8 +757,9 @@ ExperimentReport MergeMonteCarloShards(const std::vector<std::filesystem::path>&
   std::vector<const Part*> owner(first.spec.count, nullptr);
   for (const Part& p : parts) {
     if (p.toml != first.toml)
-      throw std::invalid_argument("merge: " + p.dir.string() + " and " + first.dir.string() +
-                                  " come from different experiment files (experiment.toml differs)");
+      throw std::invalid_argument(
+          "merge: " + p.dir.string() + " and " + first.dir.string() +
+          " come from different experiment files (experiment.toml differs)");
     if (p.spec.count != first.spec.count)
       throw std::invalid_argument("merge: " + p.dir.string() + " is shard " + spec(p) + " but " +
                                   first.dir.string() + " is shard " + spec(first) +
@@ -903,8 +786,9 @@ ExperimentReport MergeMonteCarloShards(const std::vector<std::filesystem::path>&
   std::vector<char> seen(s.cases.size() * s.runs, 0);
   for (const Part* p : owner) {
     const ShardSpec sp = p->spec;
-    ParseRuns(p->runs, (p->dir / "runs.csv").string(), s,
-              [sp](long r) { return InShard(r, sp); }, &t, &seen);
+    ParseRuns(
+        p->runs, (p->dir / "runs.csv").string(), s, [sp](long r) { return InShard(r, sp); }, &t,
+        &seen);
   }
   CheckComplete(s, seen, "merge");
   Log(ctx, "monte_carlo: merged " + std::to_string(parts.size()) + " shards, " +

@@ -183,10 +183,11 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
   const ConfigTable figs = root.Table("figures");
   s.fig5_initial = figs.String("fig5_initial", s.initials.front().name);
   s.fig6_initial = figs.String("fig6_initial", s.initials.back().name);
-  for (const auto& f : {s.fig5_initial, s.fig6_initial}) {
+  for (const auto& [key, f] : {std::pair<std::string, std::string>{"fig5_initial", s.fig5_initial},
+                                {"fig6_initial", s.fig6_initial}}) {
     bool found = false;
     for (const auto& i : s.initials) found |= i.name == f;
-    if (!found) figs.Fail("fig5_initial", "initial condition '" + f + "' is not in initial.names");
+    if (!found) figs.Fail(key, "initial condition '" + f + "' is not in initial.names");
   }
   s.figure_cases =
       figs.Strings("cases", std::vector<std::string>{"pinv", "lee-V1", "lee-V2", "lee-V3"});
@@ -314,7 +315,8 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
   const std::vector<std::string> sum_header = {
       "initial", "case", "law", "index", "hessian", "rho", "inertia_model",
       "max_condition_number", "mean_condition_number", "condition_number_at_start_window",
-      "max_rate_norm", "max_rate_norm_start", "rms_tracking_error", "max_tracking_error",
+      "max_rate_norm", "mean_rate_norm", "max_rate_norm_start", "rms_tracking_error",
+      "max_tracking_error",
       "final_tracking_error", "omega_deviation_reference", "omega_deviation_ideal",
       "max_torque_error", "momentum_drift", "fallback_steps", "b_indefinite_steps",
       "rate_limited_steps", "infinite_steps", "steps", "law_evaluations"};
@@ -393,7 +395,7 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
         r.initial, r.name, o.law, lee ? ToString(o.index) : "", lee ? ToString(o.hessian) : "",
         lee ? FormatNumber(o.rho) : "", ToString(s.params.inertia),
         FormatNumber(st.max_condition_number), FormatNumber(st.mean_condition_number),
-        FormatNumber(cond_start), FormatNumber(st.max_rate_norm),
+        FormatNumber(cond_start), FormatNumber(st.max_rate_norm), FormatNumber(st.mean_rate_norm),
         FormatNumber(st.max_rate_norm_start), FormatNumber(st.rms_tracking_error),
         FormatNumber(st.max_tracking_error), FormatNumber(st.final_tracking_error),
         FormatNumber(dref), FormatNumber(dideal), FormatNumber(st.max_torque_error),
@@ -549,29 +551,48 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
       << FormatNumber(b3->stats.mean_condition_number) << " / "
       << FormatNumber(b3->stats.max_condition_number) << "; fraction of steps with condition "
       << "number not above " << s.reference_case << "'s: V2 " << FormatNumber(below(b2)) << ", V3 "
-      << FormatNumber(below(b3)) << ": " << (holds ? "holds" : "does not hold") << ".\n";
+      << FormatNumber(below(b3)) << ": " << (holds ? "holds" : "does not hold")
+      << ". (The paper adds that V2 and V3 apply somewhat larger rates than no null motion all "
+         "along: mean |rate| "
+      << s.reference_case << " " << FormatNumber(a->stats.mean_rate_norm) << ", V2 "
+      << FormatNumber(b2->stats.mean_rate_norm) << ", V3 " << FormatNumber(b3->stats.mean_rate_norm)
+      << " rad/s; condition number at t = " << s.run.start_window << " s: " << s.reference_case
+      << " " << FormatNumber(a->condition_number.at(std::min<size_t>(start_row, a->condition_number.size() - 1)))
+      << ", V2 " << FormatNumber(b2->condition_number.at(std::min<size_t>(start_row, b2->condition_number.size() - 1)))
+      << ", V3 " << FormatNumber(b3->condition_number.at(std::min<size_t>(start_row, b3->condition_number.size() - 1)))
+      << ".)\n";
   }
   {
+    // Against the closed-form ideal closed loop (equal for every law by construction), or, with
+    // an external torque, against the reference case.
+    const bool ideal = s.tau_e.IsZero();
     double worst = 0;
-    std::vector<std::string> exact, inexact;
+    std::vector<std::string> exact, inexact, over;
     for (const auto& r : ran) {
-      const double d = deviation[{r.initial, r.name}].first;
+      const auto [dref, dideal] = deviation[{r.initial, r.name}];
+      const double d = ideal ? dideal : dref;
+      const std::string id = r.initial + "/" + r.name;
       if (r.stats.max_torque_error <= s.realisable_torque) {
-        exact.push_back(r.initial + "/" + r.name);
+        exact.push_back(id);
         if (std::isfinite(d)) worst = std::max(worst, d);
+        if (d > s.tracking_tolerance)
+          over.push_back(id + " (" + FormatNumber(d) + " rad/s, max |rate| " +
+                         FormatNumber(r.stats.max_rate_norm) + " rad/s)");
       } else {
-        inexact.push_back(r.initial + "/" + r.name + " (torque error " +
-                          FormatNumber(r.stats.max_torque_error) + " N m, omega deviation " +
-                          FormatNumber(d) + " rad/s)");
+        inexact.push_back(id + " (torque error " + FormatNumber(r.stats.max_torque_error) +
+                          " N m, omega deviation " + FormatNumber(d) + " rad/s)");
       }
     }
     m << item << ". *While the torque is realisable, the omega tracking is the same for every law.* "
       << "Criterion: every run whose max torque error is <= " << s.realisable_torque
-      << " N m has omega within " << s.tracking_tolerance << " rad/s of `" << s.reference_case
-      << "` at every step. Measured: " << exact.size() << " such runs, largest deviation "
+      << " N m has every omega component within " << s.tracking_tolerance << " rad/s of "
+      << (ideal ? "the ideal closed loop omega' = -K_P (omega - omega_e)"
+                : "`" + s.reference_case + "`")
+      << " at every step. Measured: " << exact.size() << " such runs, largest deviation "
       << FormatNumber(worst) << " rad/s: "
-      << (worst <= s.tracking_tolerance ? "holds" : "does not hold") << ". Runs whose torque is "
-      << "not met: " << (inexact.empty() ? "none" : Join(inexact, "; ")) << ".\n";
+      << (worst <= s.tracking_tolerance ? "holds" : "does not hold") << ". Above the tolerance: "
+      << (over.empty() ? "none" : Join(over, "; ")) << ". Runs whose torque is not met: "
+      << (inexact.empty() ? "none" : Join(inexact, "; ")) << ".\n";
   }
   if (!s.skipped.empty()) {
     m << "\nSkipped cases:\n";

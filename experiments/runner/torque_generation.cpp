@@ -1,6 +1,7 @@
 // Experiment "torque_generation" (paper §4.2, Figs. 3–4): track u^c(t) from γ(0) with each case's
 // steering law, explicit Euler (eq. 24), and record torque error and condition number.
 #include <cmath>
+#include <map>
 #include <numbers>
 #include <sstream>
 
@@ -20,6 +21,9 @@ struct Settings {
   std::vector<std::string> skipped;
   std::vector<std::string> fig3, fig4;
   double error_threshold = 0.1, condition_threshold = 10, ill_conditioned = 20;
+  // [backends] duration = { ipopt = 10.0, … }: horizon of the cases of a solver back-end
+  // (absent: the [simulation] duration).
+  std::map<std::string, double> backend_duration;
 };
 
 // Per-step event counts for the paper's claims (over every step, not the samples).
@@ -80,17 +84,28 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
   s.error_threshold = sum.Number("error_threshold", 0.1, Range::Positive());
   s.condition_threshold = sum.Number("condition_threshold", 10.0, Range::Positive());
   s.ill_conditioned = sum.Number("ill_conditioned", 20.0, Range::Positive());
+  const ConfigTable bd = root.Table("backends").Table("duration");
+  for (const char* b : {"ceres", "ipopt", "nlopt"})
+    if (bd.Has(b)) s.backend_duration[b] = bd.Number(b, std::nullopt, Range::Positive());
   cfg.Finish();
   if (ctx.quick) s.run.duration = std::min(s.run.duration, 2.0);
+  for (auto& [b, d] : s.backend_duration)
+    if (ctx.quick) d = std::min(d, 2.0);
   return s;
 }
 
+// *effective: the law's own options (a solver back-end uses the exact Hessian whatever the case).
 template <int N>
-TorqueRunResult RunCase(const Array& array, const LawOptions& o, const Settings& s) {
+TorqueRunResult RunCase(const Array& array, const LawOptions& o, const Settings& s,
+                        LawOptions* effective) {
   const ArrayModel<N> model(array);
   const auto law = MakeSteeringLaw<N>(o);
+  *effective = law->options();
   const VecN<N> g0 = s.gamma0;
-  return RunTorqueGeneration<N>(*law, model, g0, s.torque, s.run);
+  TorqueRunOptions run = s.run;
+  if (const auto it = s.backend_duration.find(o.backend); it != s.backend_duration.end())
+    run.duration = it->second;
+  return RunTorqueGeneration<N>(*law, model, g0, s.torque, run);
 }
 
 std::string Join(const std::vector<std::string>& v) {
@@ -116,7 +131,7 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
   for (const char* h : {"b_indefinite_steps", "b_modified_steps", "limited_steps",
                         "fallback_steps", "infinite_steps", "steps", "excess_error_steps",
                         "excess_error_episodes", "excess_error_ill_conditioned_steps",
-                        "fraction_favourable", "ns_per_step"})
+                        "fraction_favourable", "ns_per_step", "mean_solve_us"})
     sum_header.push_back(h);
   CsvWriter summary(sum_header);
   std::vector<std::vector<std::string>> md;
@@ -124,8 +139,9 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
   StagedDirectory out(ctx.out_dir, "torque_generation");
   std::vector<std::string> ran;
   for (const auto& [name, o] : s.cases) {
+    LawOptions eff;
     const TorqueRunResult r =
-        n == 4 ? RunCase<4>(s.array, o, s) : RunCase<kDynamic>(s.array, o, s);
+        n == 4 ? RunCase<4>(s.array, o, s, &eff) : RunCase<kDynamic>(s.array, o, s, &eff);
     const TorqueRunStats& st = r.stats;
     CsvWriter series(series_header);
     std::vector<double> row;
@@ -142,7 +158,7 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
     out.WriteText("series_" + name + ".csv", series.text());
     const double ns = st.steps ? 1e9 * st.seconds / st.steps : 0;
     std::vector<std::string> cells = {name, o.law, o.law == "lee" ? ToString(o.index) : "",
-                                      o.law == "lee" ? ToString(o.hessian) : "", o.backend,
+                                      o.law == "lee" ? ToString(eff.hessian) : "", o.backend,
                                       FormatNumber(st.max_torque_error), FormatNumber(st.rms_torque_error),
                                       FormatNumber(st.max_condition_number),
                                       FormatNumber(st.mean_condition_number),
@@ -157,6 +173,8 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
       cells.push_back(std::to_string(v));
     cells.push_back(FormatNumber(ev.fraction_favourable));
     cells.push_back(FormatNumber(std::round(ns)));
+    const double solve_us = st.solver_steps ? st.solver_time_us / st.solver_steps : 0;
+    cells.push_back(FormatNumber(std::round(100 * solve_us) / 100));
     summary.RowMixed(cells);
     md.push_back(cells);
     ran.push_back(name);
@@ -164,6 +182,9 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
     line << "torque_generation: " << name << ": max torque error " << st.max_torque_error
          << ", max condition number " << st.max_condition_number << ", " << std::lround(ns)
          << " ns/step";
+    if (st.solver_steps > 0)
+      line << ", " << st.solver_fallback_steps << " solver fallbacks in " << st.steps << " steps, "
+           << solve_us << " us/solve";
     Log(ctx, line.str());
   }
   out.WriteText("summary.csv", summary.text());
@@ -173,13 +194,18 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
       << s.run.duration << " s, u^c = a sin(w t + phi). Torque error e_k = |F(gamma_{k+1}) "
          "rate_k - u^c(t_k)|; statistics over every step. Case names: "
          "law[-index][-exact][-th<Th>][-floor][-rl<rate>][-<backend>]; lee cases without -exact "
-         "use the paper's Hessian approximation. excess_error_*: steps (and episodes of consecutive "
+         "use the paper's Hessian approximation; solver back-end cases (-ceres, -ipopt, -nlopt: "
+         "eq. (8) solved numerically every step, problem 'full') always use the exact one, and "
+         "count in fallback_steps the steps where a solve failed and eq. (7) was used instead. "
+         "excess_error_*: steps (and episodes of consecutive "
          "steps) with torque error > "
       << s.error_threshold << ", and of those the steps with condition number > " << s.ill_conditioned
       << "; fraction_favourable: steps with condition number < " << s.condition_threshold
-      << ". ns_per_step is wall time on the machine that "
-         "ran it (not reproducible bit for bit; everything else is).\n\n"
-      << MarkdownTable(sum_header, md);
+      << ". ns_per_step and mean_solve_us (the back-end's solve alone) are wall times on the "
+         "machine that ran it (not reproducible bit for bit; everything else is).\n";
+  for (const auto& [b, d] : s.backend_duration)
+    mdt << "\nCases of back-end " << b << " run for " << d << " s (steps column).\n";
+  mdt << "\n" << MarkdownTable(sum_header, md);
   if (!s.skipped.empty()) {
     mdt << "\nSkipped cases:\n";
     for (const auto& k : s.skipped) mdt << "- " << k << "\n";

@@ -5,7 +5,6 @@
 #include <coin/IpIpoptApplication.hpp>
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
-
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -58,8 +57,7 @@ class SteeringTnlp final : public Ipopt::TNLP {
   }
   bool eval_grad_f(Index n, const Number* x, bool, Number* grad_f) override {
     double f;
-    if (!problem_->Evaluate(Eigen::Map<const VecN<N>>(x, n), &f, &gradient_, nullptr))
-      return false;
+    if (!problem_->Evaluate(Eigen::Map<const VecN<N>>(x, n), &f, &gradient_, nullptr)) return false;
     Eigen::Map<VecN<N>>(grad_f, n) = gradient_;
     return true;
   }
@@ -141,14 +139,20 @@ class IpoptBackend final : public SolverBackend<N> {
     std::string error;
     if (!o.IsValid(&error)) throw std::invalid_argument("ipopt back-end: " + error);
     auto opt = app_->Options();
-    bool ok = opt->SetIntegerValue("print_level", 0) && opt->SetStringValue("sb", "yes") &&
-              opt->SetIntegerValue("max_iter", o.max_iterations) &&
-              opt->SetNumericValue("tol", o.tolerance) &&
-              opt->SetNumericValue("constr_viol_tol", o.constraint_tolerance) &&
-              opt->SetIntegerValue("acceptable_iter", 0) &&
-              opt->SetStringValue("jac_c_constant", "yes") &&
-              opt->SetStringValue("hessian_constant",
-                                  o.problem == ProblemKind::kModel ? "yes" : "no");
+    bool ok =
+        opt->SetIntegerValue("print_level", 0) && opt->SetStringValue("sb", "yes") &&
+        opt->SetIntegerValue("max_iter", o.max_iterations) &&
+        opt->SetNumericValue("tol", o.tolerance) &&
+        opt->SetNumericValue("constr_viol_tol", o.constraint_tolerance) &&
+        opt->SetIntegerValue("acceptable_iter", 0) &&
+        opt->SetStringValue("jac_c_constant", "yes") &&
+        opt->SetStringValue("hessian_constant", o.problem == ProblemKind::kModel ? "yes" : "no") &&
+        // Cost, not accuracy: with linear constraints the first Newton step yields the
+        // multipliers, so Ipopt's least-squares estimate (one more factorisation) is
+        // skipped; MUMPS' default 1000 % workspace margin costs more to allocate than the
+        // 7×7 KKT system costs to factorise.
+        opt->SetNumericValue("constr_mult_init_max", 0.0) &&
+        opt->SetIntegerValue("mumps_mem_percent", 5);
     std::istringstream no_options_file;  // Initialize() would read ./ipopt.opt
     ok = ok && app_->Initialize(no_options_file) == Ipopt::Solve_Succeeded;
     if (!ok) throw std::runtime_error("ipopt back-end: setting Ipopt's options failed");
@@ -161,7 +165,12 @@ class IpoptBackend final : public SolverBackend<N> {
   SolverSummary Solve(const SteeringProblem<N>& problem, const VecN<N>& warm_start,
                       VecN<N>* rates) override {
     nlp_->Begin(&problem, &warm_start);
-    const Ipopt::ApplicationReturnStatus status = app_->OptimizeTNLP(tnlp_);
+    // The structure (n, 3 constraints, dense Jacobian and Hessian) is the same every step:
+    // ReOptimizeTNLP keeps Ipopt's algorithm objects and linear solver instead of rebuilding them.
+    const int n = problem.num_rates();
+    const Ipopt::ApplicationReturnStatus status =
+        n == solved_n_ ? app_->ReOptimizeTNLP(tnlp_) : app_->OptimizeTNLP(tnlp_);
+    solved_n_ = n;
     nlp_->End();
     SolverSummary s;
     s.termination = FromIpopt(status);
@@ -175,6 +184,7 @@ class IpoptBackend final : public SolverBackend<N> {
   Ipopt::SmartPtr<Ipopt::IpoptApplication> app_;
   SteeringTnlp<N>* nlp_ = nullptr;  // owned by tnlp_
   Ipopt::SmartPtr<Ipopt::TNLP> tnlp_;
+  int solved_n_ = -1;  // size of the last problem solved (-1: none yet)
 };
 
 }  // namespace

@@ -9,8 +9,12 @@
 // in one iteration. Options: print_level 0 and sb yes (no banner), tol = SolverOptions::tolerance,
 // constr_viol_tol = constraint_tolerance, max_iter = max_iterations, jac_c_constant yes,
 // hessian_constant yes for `model`, acceptable_iter 0 (no "solved to acceptable level": either the
-// tolerance is met or the step falls back). One IpoptApplication is initialised per back-end
-// object and reused for every solve.
+// tolerance is met or the step falls back); for speed, constr_mult_init_max 0 (the multipliers
+// start at 0: the first Newton step yields them, as the constraints are linear) and
+// mumps_mem_percent 5. One IpoptApplication is initialised per back-end object, and after the first
+// solve ReOptimizeTNLP reuses its algorithm objects (the structure never changes). Ipopt 3.11
+// still re-reads its options and sets up MUMPS on every call: ~0.9 ms of CPU per solve here, almost
+// all of it overhead (the factorisation of the 7×7 KKT system is microseconds).
 //
 // The public header names no Ipopt type; Ipopt is linked privately (target cmglab_solver_ipopt).
 #pragma once

@@ -136,7 +136,7 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
   previous = e1.rates;
   s.law_evaluations += e1.law_evaluations;
 
-  double sum_cond = 0, sum_err2 = 0;
+  double sum_cond = 0, sum_err2 = 0, sum_rate = 0;
   long finite_cond = 0;
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0;; ++k) {
@@ -160,6 +160,7 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
       ++s.nonfinite_steps;
     }
     s.max_rate_norm = std::max(s.max_rate_norm, rate_norm);
+    sum_rate += rate_norm;
     if (t <= o.start_window + 1e-9 * dt) s.max_rate_norm_start = std::max(s.max_rate_norm_start, rate_norm);
     sum_err2 += err * err;
     s.max_tracking_error = std::max(s.max_tracking_error, err);
@@ -217,6 +218,7 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
   const long rows = steps + 1;
   s.mean_condition_number = finite_cond ? sum_cond / finite_cond : 0;
   s.rms_tracking_error = std::sqrt(sum_err2 / rows);
+  s.mean_rate_norm = sum_rate / rows;
   s.final_gamma = gamma;
   s.final_omega = omega;
   return res;

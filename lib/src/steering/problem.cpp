@@ -2,11 +2,10 @@
 // null-space parametrisation and the eq. (7) reference (see problem.hpp).
 #include "cmglab/steering/problem.hpp"
 
-#include <cmath>
-#include <stdexcept>
-
 #include <Eigen/Cholesky>
 #include <Eigen/SVD>
+#include <cmath>
+#include <stdexcept>
 
 #include "laws_internal.hpp"
 

@@ -50,15 +50,13 @@ constexpr Name kNloptNames[] = {
     {"auglag", static_cast<int>(NloptAlgorithm::kAuglag)},
 };
 
-LawOptions EffectiveLawOptions(LawOptions law, const SolverOptions& solver,
-                               bool have_backend) {
+LawOptions EffectiveLawOptions(LawOptions law, const SolverOptions& solver, bool have_backend) {
   auto fail = [](const std::string& m) { throw std::invalid_argument("solver law: " + m); };
   std::string error;
   if (!solver.IsValid(&error)) fail(error);
   if (!have_backend) fail("no back-end given");
   if (law.law != "lee") fail("eq. (8) is the optimisation of law 'lee', not '" + law.law + "'");
-  if (law.rho != 1.0)
-    fail("eq. (8) is eq. (7) with rho = 1; got rho = " + std::to_string(law.rho));
+  if (law.rho != 1.0) fail("eq. (8) is eq. (7) with rho = 1; got rho = " + std::to_string(law.rho));
   if (law.b_eigenvalue_floor)
     fail("the eigenvalue floor is a remedy of eq. (7), not part of eq. (8)");
   if (law.limiter_threshold > 0 && solver.problem == ProblemKind::kFull)
@@ -110,8 +108,7 @@ SolverLaw<N>::SolverLaw(LawOptions law, const SolverOptions& solver,
       problem_(this->options_, solver.problem) {}
 
 template <int N>
-bool SolverLaw<N>::Rates(const Vec3& u, double, SteerWorkspace<N>* ws,
-                         SteerResult<N>* out) const {
+bool SolverLaw<N>::Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResult<N>* out) const {
   SteeringProblem<N>& p = problem_;
   p.SetFromKinematics(ws->index.kin, u);
   const int n = p.num_rates();
@@ -124,8 +121,7 @@ bool SolverLaw<N>::Rates(const Vec3& u, double, SteerWorkspace<N>* ws,
   ++counters_.steps;
 
   VecN<N> start;
-  if (solver_.warm_start == WarmStart::kPreviousStep && have_previous_ &&
-      previous_.size() == n) {
+  if (solver_.warm_start == WarmStart::kPreviousStep && have_previous_ && previous_.size() == n) {
     start = p.ProjectOntoConstraint(previous_);
   } else if (solver_.warm_start == WarmStart::kAnalytic && p.AnalyticRates(&start)) {
     start = p.ProjectOntoConstraint(start);

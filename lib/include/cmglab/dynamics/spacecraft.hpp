@@ -8,8 +8,9 @@
 // I_cf, I_ch, I_cg: inertia of a whole CMG (gimbal + wheel) about its f, h, g axes; I_wh the
 // wheel's about h; Ω the wheel speed relative to the gimbal (constant). Two inertia models:
 //
-//   kPaper       J_T constant (Table 1), as the paper. Eqs. (4)–(5) are then not the derivative
-//                of any momentum: |L| drifts (L as below with the constant J_T).
+//   kPaper       J_T constant (Table 1), as the paper. τ_i keeps the (I_ch − I_cf) term, which is
+//                −J̇_T(γ) ω, but J_T on the left does not turn: with L as below on the constant
+//                J_T, dL/dt + ω × L = τ_e − J̇_T(γ) ω, so |L| drifts (reported, not corrected).
 //   kConsistent  J_T(γ) = J_body + Σ_i (I_cg g_i g_iᵀ + I_ch h_i h_iᵀ + I_cf f_i f_iᵀ): the CMG
 //                inertia turns with γ. The parameter J_T is the total inertia at γ = 0 (the
 //                orientation of the paper's Fig. 1), i.e. J_body = J_T − Σ_i I_c,i(γ = 0).

@@ -131,6 +131,7 @@ struct SpacecraftRunStats {
   long law_evaluations = 0;
   double max_condition_number = 0, mean_condition_number = 0;  // finite values only
   double max_rate_norm = 0;        // max ‖γ̇_k‖ (rad/s)
+  double mean_rate_norm = 0;       // mean ‖γ̇_k‖
   double max_rate_norm_start = 0;  // over t_k ≤ start_window
   double rms_tracking_error = 0;   // sqrt(mean ‖ω_k − ω^e(t_k)‖²)
   double max_tracking_error = 0, final_tracking_error = 0;

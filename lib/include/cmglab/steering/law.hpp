@@ -73,7 +73,7 @@ struct SteerDiagnostics {
   bool rate_limited = false;       // the rate limit scaled the rates
   bool singular = false;           // FFᵀ singular to floating-point resolution
   bool solver_used = false;        // a solver back-end solved eq. (8) this step (`solver` is set)
-  SolverSummary solver;            // its termination, iterations, objective, residual, time, fallback
+  SolverSummary solver;            // termination, iterations, objective, residual, time, …
 };
 
 template <int N>

@@ -12,8 +12,9 @@
 // The constant V(γ)/c is left out of every value (it does not move the minimiser, and at c = 0.001
 // it would be ~10³ times larger than the part that varies, costing the solvers three digits of
 // their relative tolerances):
-//   full:   φ(γ̇) = (1/c) [V(γ + cγ̇) − V(γ)] + ½ γ̇ᵀWγ̇,   ∇φ = ∇V(γ + cγ̇) + Wγ̇,   ∇²φ = c∇²V(γ + cγ̇) + W
-//   model:  φ(γ̇) = nᵀγ̇ + ½ γ̇ᵀBγ̇,   ∇φ = n + Bγ̇,   ∇²φ = B = W + cB̂                         (eq. 9)
+//   full:   φ(γ̇) = (1/c) [V(γ + cγ̇) − V(γ)] + ½ γ̇ᵀWγ̇,   ∇φ = ∇V(γ + cγ̇) + Wγ̇,   ∇²φ = c∇²V(γ + cγ̇)
+//   + W model:  φ(γ̇) = nᵀγ̇ + ½ γ̇ᵀBγ̇,   ∇φ = n + Bγ̇,   ∇²φ = B = W + cB̂                         (eq.
+//   9)
 //
 // The look-ahead kinematics need neither γ nor the array: rotating CMG i by δ_i = cγ̇_i about its
 // gimbal axis gives h_i(γ+δ) = cos δ_i h_i + sin δ_i f_i and f_i(γ+δ) = cos δ_i f_i − sin δ_i h_i
@@ -110,8 +111,7 @@ class SteeringProblem {
   bool AnalyticRates(VecN<N>* rates) const;
 
  private:
-  bool EvaluateFull(const VecN<N>& rates, double* value, VecN<N>* gradient,
-                    MatN<N>* hessian) const;
+  bool EvaluateFull(const VecN<N>& rates, double* value, VecN<N>* gradient, MatN<N>* hessian) const;
 
   IndexId index_;
   IndexOptions index_options_;

@@ -13,15 +13,16 @@
 //   cmglab::LawOptions lo;  lo.law = "lee";  lo.index = cmglab::IndexId::kV3;
 //   cmglab::SolverOptions so;  so.problem = cmglab::ProblemKind::kFull;
 //   auto law = cmglab::MakeSolverLaw<4>(lo, so, cmglab::solvers::MakeBackend<4>("ipopt", so));
-//   law->Compute(model, gamma, u, t, &ws, &r);   // r.diagnostics.solver: termination, iterations, …
+//   law->Compute(model, gamma, u, t, &ws, &r);   // r.diagnostics.solver: termination, iterations,
+//   …
 //
 // Usually the law comes from MakeSteeringLaw with LawOptions::backend = "ceres" | "ipopt" |
 // "nlopt" after cmglab::solvers::RegisterAll() (solvers/include/cmglab/solvers/registry.hpp).
 //
 // The back-end laws always use the exact Hessian of V (HessianMode::kExact, whatever
-// LawOptions::hessian says): eq. (8) is posed for V itself, the paper's Hessian approximation is not
-// the Hessian of any objective (a Newton-type back-end would stall on it), and the `model` variant
-// is then eq. (7) in exact mode. options().hessian reports kExact.
+// LawOptions::hessian says): eq. (8) is posed for V itself, the paper's Hessian approximation is
+// not the Hessian of any objective (a Newton-type back-end would stall on it), and the `model`
+// variant is then eq. (7) in exact mode. options().hessian reports kExact.
 #pragma once
 
 #include <memory>
@@ -95,13 +96,13 @@ class SolverBackend {
 
 // Counts over the life of a SolverLaw.
 struct SolverCounters {
-  long steps = 0;        // Rates calls
-  long solves = 0;       // back-end Solve calls
-  long converged = 0;    // solves that converged with finite rates
-  long fallbacks = 0;    // steps that used the eq. (7) rates instead
-  long exceptions = 0;   // solves that threw
-  long iterations = 0;   // sum of SolverSummary::iterations
-  double time_us = 0;    // sum of SolverSummary::time_us
+  long steps = 0;       // Rates calls
+  long solves = 0;      // back-end Solve calls
+  long converged = 0;   // solves that converged with finite rates
+  long fallbacks = 0;   // steps that used the eq. (7) rates instead
+  long exceptions = 0;  // solves that threw
+  long iterations = 0;  // sum of SolverSummary::iterations
+  double time_us = 0;   // sum of SolverSummary::time_us
 };
 
 // The steering law that solves eq. (8) with a back-end at every step.

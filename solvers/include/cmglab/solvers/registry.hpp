@@ -28,7 +28,8 @@ std::vector<std::string> CompiledBackends();
 // A back-end by name. Throws std::invalid_argument for a name that is not compiled in, listing
 // those that are.
 template <int N>
-std::unique_ptr<SolverBackend<N>> MakeBackend(const std::string& name, const SolverOptions& options);
+std::unique_ptr<SolverBackend<N>> MakeBackend(const std::string& name,
+                                              const SolverOptions& options);
 
 extern template std::unique_ptr<SolverBackend<4>> MakeBackend<4>(const std::string&,
                                                                  const SolverOptions&);

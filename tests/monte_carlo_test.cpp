@@ -1,0 +1,489 @@
+// The Monte Carlo benchmark (experiments/runner/monte_carlo.hpp): results that do not depend on
+// the thread count or on sharding, clear errors for bad input, and the statistics checked against
+// values derived by hand.
+#include "monte_carlo.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <set>
+
+#include "experiment_util.hpp"
+
+namespace cmglab::test {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A small sweep: 10 runs × 4 cases × 300 steps (well under a second).
+const std::string kSmall = R"(experiment = "monte_carlo"
+cases = ["pinv", "lee-V3-th0.1", "sr", "lg"]
+
+[monte_carlo]
+runs = 10
+seed = 7
+
+[simulation]
+dt = 0.002
+duration = 0.6
+
+[start]
+max_condition_number = 10
+
+[torque]
+terms = 2
+amplitude = [0.5, 1.5]
+
+[summary]
+bootstrap_resamples = 300
+)";
+
+const std::vector<std::string> kResultFiles = {"runs.csv", "summary.csv", "summary.md",
+                                               "pairwise.csv"};
+
+std::set<std::string> FileNames(const fs::path& dir) {
+  std::set<std::string> names;
+  for (const auto& e : fs::directory_iterator(dir)) names.insert(e.path().filename().string());
+  return names;
+}
+
+// Every result file of a and b is equal byte for byte, and they hold the same files.
+void ExpectSameResults(const fs::path& a, const fs::path& b, const std::string& what) {
+  ASSERT_TRUE(fs::is_directory(a)) << a;
+  ASSERT_TRUE(fs::is_directory(b)) << b;
+  EXPECT_EQ(FileNames(a), FileNames(b)) << what;
+  for (const auto& f : kResultFiles) {
+    const std::string ta = ReadFile(a / f), tb = ReadFile(b / f);
+    EXPECT_FALSE(ta.empty()) << f << " is empty (" << what << ")";
+    EXPECT_TRUE(ta == tb) << f << " differs (" << what << ")";
+  }
+}
+
+mc::SweepOptions Threads(int k) {
+  mc::SweepOptions o;
+  o.threads = k;
+  return o;
+}
+
+mc::SweepOptions Shard(int i, int n) {
+  mc::SweepOptions o;
+  o.threads = 2;
+  o.shard = mc::ShardSpec{i, n};
+  return o;
+}
+
+fs::path ShardDir(const fs::path& out, int i, int n) {
+  return out / ("monte_carlo_shard_" + std::to_string(i) + "_of_" + std::to_string(n));
+}
+
+class MonteCarloSweep : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    file_ = tmp_.path() / "small.toml";
+    WriteFile(file_, kSmall);
+  }
+  fs::path Sweep(const std::string& tag, const mc::SweepOptions& o) {
+    const fs::path out = tmp_.path() / tag;
+    mc::RunMonteCarloSweep(file_.string(), Quiet(out), o);
+    return out;
+  }
+  TempDir tmp_{"monte-carlo"};
+  fs::path file_;
+};
+
+TEST_F(MonteCarloSweep, WritesOneRowPerRunAndCase) {
+  const fs::path dir = Sweep("one", Threads(2)) / "monte_carlo";
+  const Csv runs = ReadCsv(dir / "runs.csv");
+  ASSERT_EQ(runs.rows.size(), 40u) << "10 runs × 4 cases";
+  EXPECT_EQ(runs.rows[0].at("run"), "0");
+  EXPECT_EQ(runs.rows[0].at("case"), "pinv");
+  EXPECT_EQ(runs.rows[5].at("run"), "1");
+  EXPECT_EQ(runs.rows[5].at("case"), "lee-V3-th0.1");
+  for (size_t i = 0; i < runs.rows.size(); ++i) {
+    EXPECT_LE(runs.Num(i, "start_condition_number"), 10.0) << "row " << i << ": rejection bound";
+    EXPECT_GE(runs.Num(i, "min_sigma3"), 0.0) << "row " << i;
+    EXPECT_GT(runs.Num(i, "max_rate_norm"), 0.0) << "row " << i;
+    for (int g = 1; g <= 4; ++g) {
+      const double a = runs.Num(i, "gamma0_" + std::to_string(g));
+      EXPECT_TRUE(a >= -M_PI && a <= M_PI) << "row " << i << ": gamma0 " << a;
+    }
+  }
+  const Csv summary = ReadCsv(dir / "summary.csv");
+  ASSERT_EQ(summary.rows.size(), 4u);
+  // The summary's medians are the medians of runs.csv (type 7: mean of the middle two of 10).
+  for (const auto& row : summary.rows) {
+    std::vector<double> v;
+    for (size_t i = 0; i < runs.rows.size(); ++i)
+      if (runs.rows[i].at("case") == row.at("case")) v.push_back(runs.Num(i, "max_torque_error"));
+    ASSERT_EQ(v.size(), 10u);
+    std::sort(v.begin(), v.end());
+    EXPECT_DOUBLE_EQ(std::stod(row.at("max_torque_error_median")), 0.5 * (v[4] + v[5]))
+        << row.at("case");
+    EXPECT_LE(std::stod(row.at("max_torque_error_ci_lo")),
+              std::stod(row.at("max_torque_error_median")));
+    EXPECT_GE(std::stod(row.at("max_torque_error_ci_hi")),
+              std::stod(row.at("max_torque_error_median")));
+  }
+  const Csv pairwise = ReadCsv(dir / "pairwise.csv");
+  EXPECT_EQ(pairwise.rows.size(), 3u * 6u) << "3 metrics × C(4, 2) pairs";
+}
+
+TEST_F(MonteCarloSweep, IdenticalFilesForOneTwoAndThreeThreads) {
+  const fs::path one = Sweep("t1", Threads(1)) / "monte_carlo";
+  const fs::path two = Sweep("t2", Threads(2)) / "monte_carlo";
+  const fs::path three = Sweep("t3", Threads(3)) / "monte_carlo";
+  ExpectSameResults(one, two, "1 vs 2 threads");
+  ExpectSameResults(one, three, "1 vs 3 threads");
+}
+
+TEST_F(MonteCarloSweep, RegistryRunWritesTheSameFiles) {
+  const fs::path out = tmp_.path() / "registry";
+  const ExperimentReport rep = RunExperimentFile(file_.string(), Quiet(out));
+  EXPECT_EQ(rep.kind, "monte_carlo");
+  ExpectSameResults(Sweep("sweep", Threads(1)) / "monte_carlo", out / "monte_carlo",
+                    "cmglab run vs cmglab sweep");
+}
+
+TEST_F(MonteCarloSweep, TheSeedMatters) {
+  const fs::path a = Sweep("seed7", Threads(2)) / "monte_carlo";
+  std::string text = kSmall;
+  text.replace(text.find("seed = 7"), 8, "seed = 8");
+  WriteFile(file_, text);
+  const fs::path b = Sweep("seed8", Threads(2)) / "monte_carlo";
+  EXPECT_NE(ReadFile(a / "runs.csv"), ReadFile(b / "runs.csv"));
+}
+
+TEST_F(MonteCarloSweep, MergedShardsEqualOneProcessByteForByte) {
+  const fs::path one = Sweep("one", Threads(2)) / "monte_carlo";
+  const fs::path parts = tmp_.path() / "parts";
+  for (int i = 1; i <= 3; ++i) mc::RunMonteCarloSweep(file_.string(), Quiet(parts), Shard(i, 3));
+  // Each shard holds its runs r (r mod 3 + 1 = i), a copy of the TOML and its shard number.
+  const Csv s2 = ReadCsv(ShardDir(parts, 2, 3) / "runs.csv");
+  ASSERT_EQ(s2.rows.size(), 3u * 4u) << "runs 1, 4, 7 × 4 cases";
+  for (size_t i = 0; i < s2.rows.size(); ++i)
+    EXPECT_EQ(std::stol(s2.rows[i].at("run")) % 3, 1) << "row " << i;
+  EXPECT_EQ(ReadFile(ShardDir(parts, 2, 3) / "experiment.toml"), kSmall);
+  // Merge in any order.
+  const fs::path merged = tmp_.path() / "merged";
+  mc::MergeMonteCarloShards({ShardDir(parts, 3, 3), ShardDir(parts, 1, 3), ShardDir(parts, 2, 3)},
+                            Quiet(merged));
+  ExpectSameResults(one, merged / "monte_carlo", "merged shards vs one process");
+}
+
+TEST_F(MonteCarloSweep, OneShardOfOneEqualsOneProcess) {
+  const fs::path parts = tmp_.path() / "parts";
+  mc::RunMonteCarloSweep(file_.string(), Quiet(parts), Shard(1, 1));
+  const fs::path merged = tmp_.path() / "merged";
+  mc::MergeMonteCarloShards({ShardDir(parts, 1, 1)}, Quiet(merged));
+  ExpectSameResults(Sweep("one", Threads(1)) / "monte_carlo", merged / "monte_carlo", "1/1");
+}
+
+// merge must reject what does not add up to one sweep, with a message that says why.
+class MonteCarloMergeErrors : public MonteCarloSweep {
+ protected:
+  void SetUp() override {
+    MonteCarloSweep::SetUp();
+    parts_ = tmp_.path() / "parts";
+    for (int i = 1; i <= 3; ++i) mc::RunMonteCarloSweep(file_.string(), Quiet(parts_), Shard(i, 3));
+  }
+  void ExpectMergeError(const std::vector<fs::path>& dirs, const std::string& expect) {
+    const fs::path out = tmp_.path() / "merged";
+    try {
+      mc::MergeMonteCarloShards(dirs, Quiet(out));
+      ADD_FAILURE() << "expected a merge error containing '" << expect << "'";
+    } catch (const std::invalid_argument& e) {
+      const std::string m = e.what();
+      EXPECT_NE(m.find(expect), std::string::npos) << "message: " << m;
+      EXPECT_EQ(m.find('\n'), std::string::npos) << "one line: " << m;
+    }
+    EXPECT_FALSE(fs::exists(out / "monte_carlo")) << "a failed merge writes nothing";
+  }
+  fs::path parts_;
+};
+
+TEST_F(MonteCarloMergeErrors, MissingShard) {
+  ExpectMergeError({ShardDir(parts_, 1, 3), ShardDir(parts_, 3, 3)}, "missing shard 2/3");
+}
+
+TEST_F(MonteCarloMergeErrors, ShardGivenTwice) {
+  ExpectMergeError({ShardDir(parts_, 1, 3), ShardDir(parts_, 2, 3), ShardDir(parts_, 2, 3),
+                    ShardDir(parts_, 3, 3)},
+                   "shard 2/3 is given twice");
+}
+
+TEST_F(MonteCarloMergeErrors, DifferentShardCounts) {
+  mc::RunMonteCarloSweep(file_.string(), Quiet(parts_), Shard(2, 2));
+  ExpectMergeError({ShardDir(parts_, 1, 3), ShardDir(parts_, 2, 2), ShardDir(parts_, 3, 3)},
+                   "different shard counts");
+}
+
+TEST_F(MonteCarloMergeErrors, ShardsOfDifferentExperimentFiles) {
+  std::string text = kSmall;
+  text.replace(text.find("seed = 7"), 8, "seed = 9");
+  const fs::path other = tmp_.path() / "other.toml";
+  WriteFile(other, text);
+  const fs::path elsewhere = tmp_.path() / "elsewhere";
+  mc::RunMonteCarloSweep(other.string(), Quiet(elsewhere), Shard(2, 3));
+  ExpectMergeError({ShardDir(parts_, 1, 3), ShardDir(elsewhere, 2, 3), ShardDir(parts_, 3, 3)},
+                   "different experiment files");
+}
+
+TEST_F(MonteCarloMergeErrors, NotAShardFolder) {
+  ExpectMergeError({tmp_.path()}, "not a Monte Carlo shard folder");
+  ExpectMergeError({tmp_.path() / "no-such-folder"}, "not a folder");
+}
+
+TEST_F(MonteCarloMergeErrors, RowMissingFromAShard) {
+  const fs::path csv = ShardDir(parts_, 2, 3) / "runs.csv";
+  std::string text = ReadFile(csv);
+  text.erase(text.rfind('\n', text.size() - 2) + 1);  // drop the last row (run 7, case lg)
+  WriteFile(csv, text);
+  ExpectMergeError({ShardDir(parts_, 1, 3), ShardDir(parts_, 2, 3), ShardDir(parts_, 3, 3)},
+                   "run 7 of case 'lg' is missing");
+}
+
+TEST_F(MonteCarloMergeErrors, RowInTheWrongShard) {
+  // Move a row of shard 1 (run 0) into shard 2.
+  const std::string one = ReadFile(ShardDir(parts_, 1, 3) / "runs.csv");
+  const size_t b = one.find('\n') + 1, e = one.find('\n', b) + 1;
+  const fs::path csv = ShardDir(parts_, 2, 3) / "runs.csv";
+  WriteFile(csv, ReadFile(csv) + one.substr(b, e - b));
+  ExpectMergeError({ShardDir(parts_, 1, 3), ShardDir(parts_, 2, 3), ShardDir(parts_, 3, 3)},
+                   "run 0 does not belong to this shard");
+}
+
+TEST(MonteCarloShardSpec, ParsesIOfN) {
+  const mc::ShardSpec s = mc::ParseShardSpec("2/3");
+  EXPECT_EQ(s.index, 2);
+  EXPECT_EQ(s.count, 3);
+  // Run r belongs to shard r mod n + 1.
+  EXPECT_TRUE(mc::InShard(1, s));
+  EXPECT_TRUE(mc::InShard(4, s));
+  EXPECT_FALSE(mc::InShard(0, s));
+  EXPECT_FALSE(mc::InShard(2, s));
+}
+
+TEST(MonteCarloShardSpec, RejectsBadSpecs) {
+  for (const std::string bad :
+       {"0/3", "4/3", "3", "a/3", "1/b", "1/0", "", "/", "1/3/3", "-1/3", " 1/3", "1.5/3"}) {
+    try {
+      mc::ParseShardSpec(bad);
+      ADD_FAILURE() << "accepted --shard '" << bad << "'";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--shard '" + bad + "'"), std::string::npos)
+          << "names the spec: " << e.what();
+    }
+  }
+}
+
+// Bad experiment files: one ConfigError naming file, line and key; nothing written.
+struct BadToml {
+  std::string name, text, expect;
+};
+void PrintTo(const BadToml& b, std::ostream* os) { *os << b.name; }
+class MonteCarloBadToml : public ::testing::TestWithParam<BadToml> {};
+
+TEST_P(MonteCarloBadToml, IsAConfigErrorAndWritesNothing) {
+  const BadToml& b = GetParam();
+  TempDir tmp("monte-carlo-bad-" + b.name);
+  const fs::path file = tmp.path() / (b.name + ".toml");
+  WriteFile(file, b.text);
+  const fs::path out = tmp.path() / "out";
+  try {
+    mc::RunMonteCarloSweep(file.string(), Quiet(out), Threads(1));
+    ADD_FAILURE() << "expected a ConfigError for " << b.name;
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string()), std::string::npos) << "names the file: " << m;
+    EXPECT_NE(m.find(b.expect), std::string::npos) << "message: " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << "one line: " << m;
+  }
+  EXPECT_FALSE(fs::exists(out / "monte_carlo"));
+}
+
+const std::string kHead = "experiment = \"monte_carlo\"\ncases = [\"pinv\"]\n";
+const std::string kMc = "[monte_carlo]\nruns = 3\nseed = 1\n";
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, MonteCarloBadToml,
+    ::testing::Values(
+        BadToml{"syntax", kHead + "[monte_carlo\nruns = 3\n", ":3:"},
+        BadToml{"unknown_key", kHead + kMc + "[torque]\nterm = 3\n", "unknown key 'torque.term'"},
+        BadToml{"unknown_table", kHead + kMc + "[torq]\nterms = 3\n", "unknown key 'torq'"},
+        BadToml{"reversed_range", kHead + kMc + "[torque]\namplitude = [0.7, 0.2]\n",
+                "key 'torque.amplitude': must be [lo, hi] with lo <= hi"},
+        BadToml{"negative_frequency", kHead + kMc + "[torque]\nfrequency = [-1, 2]\n",
+                "key 'torque.frequency': must lie within"},
+        BadToml{"range_size", kHead + kMc + "[start]\nangle_deg = [-180]\n",
+                "expected 2 numbers, got 1"},
+        BadToml{"zero_runs", kHead + "[monte_carlo]\nruns = 0\nseed = 1\n",
+                "key 'monte_carlo.runs': must be in [1,"},
+        BadToml{"missing_seed", kHead + "[monte_carlo]\nruns = 3\n",
+                "key 'monte_carlo.seed': missing"},
+        BadToml{"missing_table", kHead, "key 'monte_carlo': missing"},
+        BadToml{"start_bound", kHead + kMc + "[start]\nmax_condition_number = 0.5\n",
+                "must be 0 (accept every start) or >= 1"},
+        BadToml{"confidence", kHead + kMc + "[summary]\nconfidence = 1\n",
+                "key 'summary.confidence': must be (0, 1)"},
+        BadToml{"unknown_case", "experiment = \"monte_carlo\"\ncases = [\"pinv\", \"foo\"]\n" + kMc,
+                "unknown steering law 'foo'"},
+        BadToml{"other_kind", "experiment = \"torque_generation\"\ncases = [\"pinv\"]\n",
+                "expected \"monte_carlo\""}),
+    [](const ::testing::TestParamInfo<BadToml>& i) { return i.param.name; });
+
+TEST(MonteCarloRepositoryFile, RunsQuick) {
+  TempDir tmp("monte-carlo-repo");
+  ExperimentContext ctx = Quiet(tmp.path(), /*quick=*/true);
+  const ExperimentReport rep =
+      RunExperimentFile((ExperimentsDir() / "monte_carlo.toml").string(), ctx);
+  const Csv runs = ReadCsv(rep.dir / "runs.csv");
+  const Csv summary = ReadCsv(rep.dir / "summary.csv");
+  ASSERT_FALSE(summary.rows.empty());
+  EXPECT_EQ(runs.rows.size(), summary.rows.size() * 16) << "quick_runs = 16 per case";
+}
+
+// ---------------------------------------------------------------------------------------------
+// Statistics
+
+// Vigna's reference splitmix64.c, state 0: the first outputs.
+TEST(MonteCarloRandom, SplitMix64MatchesTheReference) {
+  mc::SplitMix64 g(0);
+  EXPECT_EQ(g.Next(), 0xe220a8397b1dcdafULL);
+  EXPECT_EQ(g.Next(), 0x6e789e6aa1b965f4ULL);
+  EXPECT_EQ(g.Next(), 0x06c45d188009454fULL);
+  mc::SplitMix64 u(1);
+  for (int i = 0; i < 1000; ++i) {
+    const double x = u.Uniform(-2, 3);
+    ASSERT_TRUE(x >= -2 && x < 3) << x;
+    ASSERT_LT(u.Below(7), 7u);
+  }
+  EXPECT_NE(mc::StreamSeed(1, mc::Stream::kStart, 0), mc::StreamSeed(1, mc::Stream::kStart, 1));
+  EXPECT_NE(mc::StreamSeed(1, mc::Stream::kStart, 0), mc::StreamSeed(1, mc::Stream::kTorque, 0));
+  EXPECT_NE(mc::StreamSeed(1, mc::Stream::kStart, 0), mc::StreamSeed(2, mc::Stream::kStart, 0));
+}
+
+TEST(MonteCarloStats, QuantileType7) {
+  // x = 1, 2, 3, 4: h = 3p; p = 0.25 → x_(1) + 0.75 (x_(2) − x_(1)) = 1.75.
+  EXPECT_DOUBLE_EQ(mc::Quantile({4, 1, 3, 2}, 0.25), 1.75);
+  EXPECT_DOUBLE_EQ(mc::Median({4, 1, 3, 2}), 2.5);
+  EXPECT_DOUBLE_EQ(mc::Median({5, 1, 3}), 3.0);
+  EXPECT_DOUBLE_EQ(mc::Quantile({4, 1, 3, 2}, 0), 1.0);
+  EXPECT_DOUBLE_EQ(mc::Quantile({4, 1, 3, 2}, 1), 4.0);
+  EXPECT_TRUE(std::isnan(mc::Median({})));
+}
+
+std::vector<double> Skewed(int n, uint64_t seed) {
+  mc::SplitMix64 g(seed);
+  std::vector<double> x;
+  for (int i = 0; i < n; ++i) x.push_back(std::exp(3 * g.Uniform()));  // log-uniform
+  return x;
+}
+
+TEST(MonteCarloStats, BootstrapIntervalContainsTheMedianAndIsDeterministic) {
+  for (int n : {1, 2, 7, 50, 301}) {
+    const std::vector<double> x = Skewed(n, 100 + n);
+    const double med = mc::Median(x);
+    const mc::Interval a = mc::BootstrapInterval(x, mc::Statistic::kMedian, 1000, 0.95, 42);
+    EXPECT_LE(a.lo, med) << "n = " << n;
+    EXPECT_GE(a.hi, med) << "n = " << n;
+    const mc::Interval b = mc::BootstrapInterval(x, mc::Statistic::kMedian, 1000, 0.95, 42);
+    EXPECT_EQ(a.lo, b.lo) << "same seed, same interval (n = " << n << ")";
+    EXPECT_EQ(a.hi, b.hi) << "same seed, same interval (n = " << n << ")";
+    if (n >= 50) {
+      EXPECT_LT(a.lo, a.hi) << "n = " << n;
+      const mc::Interval c = mc::BootstrapInterval(x, mc::Statistic::kMedian, 1000, 0.95, 43);
+      EXPECT_TRUE(a.lo != c.lo || a.hi != c.hi) << "another seed, other resamples";
+      const mc::Interval narrow = mc::BootstrapInterval(x, mc::Statistic::kMedian, 1000, 0.5, 42);
+      EXPECT_GE(narrow.lo, a.lo);
+      EXPECT_LE(narrow.hi, a.hi);
+    }
+  }
+  // Constant data: every resample has the same median.
+  const mc::Interval k = mc::BootstrapInterval({2, 2, 2, 2}, mc::Statistic::kMedian, 200, 0.95, 1);
+  EXPECT_EQ(k.lo, 2.0);
+  EXPECT_EQ(k.hi, 2.0);
+}
+
+TEST(MonteCarloStats, BootstrapIntervalOfAFraction) {
+  // 30 of 100 runs exceed: the mean's CI must contain 0.3 and be about ±1.96·√(0.3·0.7/100)
+  // = ±0.09 wide.
+  std::vector<double> x(100, 0.0);
+  for (int i = 0; i < 30; ++i) x[3 * i] = 1;
+  const mc::Interval ci = mc::BootstrapInterval(x, mc::Statistic::kMean, 2000, 0.95, 5);
+  EXPECT_LE(ci.lo, 0.3);
+  EXPECT_GE(ci.hi, 0.3);
+  EXPECT_NEAR(ci.lo, 0.21, 0.03);
+  EXPECT_NEAR(ci.hi, 0.39, 0.03);
+}
+
+// Hand-computed examples (cross-checked with scipy.stats.wilcoxon(x, y, zero_method="wilcox",
+// correction=False, method="approx")).
+TEST(MonteCarloStats, WilcoxonAllPositive) {
+  // d = 1, 2, 3, 4, 5: ranks 1..5, W+ = 15, n = 5, E = 5·6/4 = 7.5,
+  // Var = 5·6·11/24 = 13.75, z = 7.5/√13.75 = 2.0225996, p = erfc(z/√2) = 0.0431144.
+  const mc::WilcoxonResult r = mc::WilcoxonSignedRank({1, 2, 3, 4, 5}, {0, 0, 0, 0, 0});
+  EXPECT_EQ(r.n, 5);
+  EXPECT_EQ(r.positive, 5);
+  EXPECT_DOUBLE_EQ(r.w_plus, 15);
+  EXPECT_DOUBLE_EQ(r.w_minus, 0);
+  EXPECT_NEAR(r.z, 7.5 / std::sqrt(13.75), 1e-12);
+  EXPECT_NEAR(r.p, 0.043114446783075383, 1e-12);
+  // Swapping x and y flips the sign of z, not p.
+  const mc::WilcoxonResult s = mc::WilcoxonSignedRank({0, 0, 0, 0, 0}, {1, 2, 3, 4, 5});
+  EXPECT_NEAR(s.z, -r.z, 1e-12);
+  EXPECT_NEAR(s.p, r.p, 1e-12);
+  EXPECT_EQ(s.negative, 5);
+}
+
+TEST(MonteCarloStats, WilcoxonTiesAndZeros) {
+  // d = +1, −1, +2, +2, 0, −3, +4: the zero is dropped, n = 6; |d| = 1, 1, 2, 2, 3, 4 get ranks
+  // 1.5, 1.5, 3.5, 3.5, 5, 6. W+ = 1.5 + 3.5 + 3.5 + 6 = 14.5, W− = 1.5 + 5 = 6.5 (sum 21 = 6·7/2).
+  // E = 6·7/4 = 10.5; two tie groups of size 2: Σ(t³ − t) = 12, Var = 6·7·13/24 − 12/48 = 22.5;
+  // z = 4/√22.5 = 0.8432740, p = 0.3990752.
+  const mc::WilcoxonResult r =
+      mc::WilcoxonSignedRank({1, -1, 2, 2, 0, -3, 4}, {0, 0, 0, 0, 0, 0, 0});
+  EXPECT_EQ(r.n, 6);
+  EXPECT_EQ(r.zeros, 1);
+  EXPECT_EQ(r.positive, 4);
+  EXPECT_EQ(r.negative, 2);
+  EXPECT_DOUBLE_EQ(r.w_plus, 14.5);
+  EXPECT_DOUBLE_EQ(r.w_minus, 6.5);
+  EXPECT_NEAR(r.z, 4 / std::sqrt(22.5), 1e-12);
+  EXPECT_NEAR(r.p, 0.39907519654823725, 1e-12);
+}
+
+TEST(MonteCarloStats, WilcoxonPairedDifferences) {
+  // x = 3, 1, 4, 1, 5; y = 2, 7, 1, 8, 2: d = 1, −6, 3, −7, 3; |d| ranks 1, 4, 2.5, 5, 2.5;
+  // W+ = 1 + 2.5 + 2.5 = 6, E = 7.5, Var = 13.75 − (8 − 2)/48 = 13.625,
+  // z = −1.5/√13.625 = −0.4063713, p = 0.6844698.
+  const mc::WilcoxonResult r = mc::WilcoxonSignedRank({3, 1, 4, 1, 5}, {2, 7, 1, 8, 2});
+  EXPECT_DOUBLE_EQ(r.w_plus, 6);
+  EXPECT_NEAR(r.z, -1.5 / std::sqrt(13.625), 1e-12);
+  EXPECT_NEAR(r.p, 0.6844698210251553, 1e-12);
+}
+
+TEST(MonteCarloStats, WilcoxonDegenerate) {
+  const mc::WilcoxonResult r = mc::WilcoxonSignedRank({1, 2, 3}, {1, 2, 3});
+  EXPECT_EQ(r.n, 0);
+  EXPECT_EQ(r.zeros, 3);
+  EXPECT_EQ(r.p, 1.0);
+  EXPECT_EQ(r.z, 0.0);
+  EXPECT_THROW(mc::WilcoxonSignedRank({1, 2}, {1}), std::invalid_argument);
+}
+
+TEST(MonteCarloStats, HolmAdjustment) {
+  // Sorted: 0.005·4 = 0.02, 0.01·3 = 0.03, 0.03·2 = 0.06, 0.04·1 = 0.04 → max(0.06, 0.04) = 0.06.
+  const std::vector<double> adj = mc::HolmAdjust({0.01, 0.04, 0.03, 0.005});
+  ASSERT_EQ(adj.size(), 4u);
+  EXPECT_NEAR(adj[0], 0.03, 1e-15);
+  EXPECT_NEAR(adj[1], 0.06, 1e-15);
+  EXPECT_NEAR(adj[2], 0.06, 1e-15);
+  EXPECT_NEAR(adj[3], 0.02, 1e-15);
+  // Capped at 1.
+  const std::vector<double> big = mc::HolmAdjust({0.5, 0.9});
+  EXPECT_DOUBLE_EQ(big[0], 1.0);
+  EXPECT_DOUBLE_EQ(big[1], 1.0);
+}
+
+}  // namespace
+}  // namespace cmglab::test
