@@ -3,7 +3,8 @@
 // Names: BM_Index/<index>/<mode>/<what>/<path>
 //   what  value | gradient (value + gradient) | hessian (value + gradient + Hessian)
 //         gradient_cd: value + central-difference gradient from 2N value calls
-//         hessian_cd:  value + analytic gradient + central-difference Hessian from 2N gradient calls
+//         hessian_cd:  value + analytic gradient + central-difference Hessian from 2N gradient
+//         calls
 //   path  fixed (ArrayModel<4>) | dynamic (ArrayModel<kDynamic> with N = 4)
 // Every iteration evaluates the next configuration of a ring of random gimbal angles, so the
 // timings average over configurations rather than repeating one (branch predictors, caches).
@@ -142,8 +143,9 @@ void RegisterAll() {
   // The general path with N = 4, to compare with the fixed-size one.
   for (IndexId id : {IndexId::kV3, IndexId::kV1}) {
     for (Order order : orders) {
-      benchmark::RegisterBenchmark(Name(id, HessianMode::kExact, OrderName(order), "dynamic").c_str(),
-                                   BM_Analytic<cmglab::kDynamic>, id, HessianMode::kExact, order);
+      benchmark::RegisterBenchmark(
+          Name(id, HessianMode::kExact, OrderName(order), "dynamic").c_str(),
+          BM_Analytic<cmglab::kDynamic>, id, HessianMode::kExact, order);
     }
   }
 }

@@ -3,7 +3,8 @@
 // experiment's defaults (paper inertia, τ_i and γ̈ "previous", ρ as chosen by its sweep), compute
 // only (no series recorded). Beside it, one closed-loop evaluation (eq. 25 → law → eq. 4) and the
 // law alone, to show where the time goes.
-//   build/benchmarks/spacecraft_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/benchmarks/spacecraft_benchmark --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <numbers>
@@ -77,8 +78,8 @@ void BM_LawOnly(benchmark::State& state, LawOptions o) {
   }
 }
 
-#define CMGLAB_SPACECRAFT_BENCH(name, law)                                      \
-  BENCHMARK_CAPTURE(BM_Run200s, name, law)->Unit(benchmark::kMillisecond);     \
+#define CMGLAB_SPACECRAFT_BENCH(name, law)                                             \
+  BENCHMARK_CAPTURE(BM_Run200s, name, law)->Unit(benchmark::kMillisecond);             \
   BENCHMARK_CAPTURE(BM_ClosedLoopEvaluation, name, law)->Unit(benchmark::kNanosecond); \
   BENCHMARK_CAPTURE(BM_LawOnly, name, law)->Unit(benchmark::kNanosecond);
 

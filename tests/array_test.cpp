@@ -1,5 +1,7 @@
 // The cluster model (NOTES §1): the pyramid of paper eqs. (1)–(2), the identities of eq. (3),
 // the other presets, the fixed-size vs dynamic paths, and input validation.
+#include "cmglab/array.hpp"
+
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
@@ -9,7 +11,6 @@
 #include <string>
 #include <vector>
 
-#include "cmglab/array.hpp"
 #include "cmglab/finite_difference.hpp"
 #include "cmglab/indices/index.hpp"
 #include "cmglab/kinematics.hpp"
@@ -69,7 +70,9 @@ TEST_P(PyramidEquationsTest, QuarterTurnsAreExact) {
 
 INSTANTIATE_TEST_SUITE_P(Betas, PyramidEquationsTest,
                          ::testing::Values(10.0, 30.0, kPaperSkew / kDeg, 70.0, 85.0),
-                         [](const auto& info) { return Sanitize("b" + std::to_string(info.param)); });
+                         [](const auto& info) {
+                           return Sanitize("b" + std::to_string(info.param));
+                         });
 
 TEST(DefaultSkew, IsAcosOneOverSqrt3) {
   EXPECT_NEAR(kDefaultSkew, kPaperSkew, 1e-15);
@@ -108,8 +111,10 @@ TEST_P(PresetTest, DerivativesOfEq3ByFiniteDifferences) {
       EXPECT_LE((dF.col(i) + k.H.col(i)).norm(), 1e-9) << "df_i/dgamma_i != -h_i, i = " << i;
       for (int j = 0; j < n; ++j) {
         if (j == i) continue;
-        EXPECT_EQ((kp.H.col(j) - km.H.col(j)).norm(), 0.0) << "h_" << j << " depends on gamma_" << i;
-        EXPECT_EQ((kp.F.col(j) - km.F.col(j)).norm(), 0.0) << "f_" << j << " depends on gamma_" << i;
+        EXPECT_EQ((kp.H.col(j) - km.H.col(j)).norm(), 0.0)
+            << "h_" << j << " depends on gamma_" << i;
+        EXPECT_EQ((kp.F.col(j) - km.F.col(j)).norm(), 0.0)
+            << "f_" << j << " depends on gamma_" << i;
       }
     }
   }
@@ -156,7 +161,8 @@ TEST_P(PresetTest, FullRankAtRandomConfigurations) {
   for (int s = 0; s < 200; ++s) {
     const Eigen::VectorXd g = RandomGamma(rng_, n);
     const RefSvd svd = Svd(Kin(g).F);
-    EXPECT_GT(svd.sigma[2], 1e-8) << "rank-deficient at " << Vec(g) << ", sigma = " << Vec(svd.sigma);
+    EXPECT_GT(svd.sigma[2], 1e-8) << "rank-deficient at " << Vec(g)
+                                  << ", sigma = " << Vec(svd.sigma);
     EXPECT_NEAR(svd.sigma.squaredNorm(), n, 1e-12) << "sum sigma^2 = tr A = N";
     // NOTES §1 bounds for tr A = N: σ1 ≥ √(N/3), σ3 ≤ √(N/3).
     EXPECT_GE(svd.sigma[0], std::sqrt(n / 3.0) - 1e-12);
@@ -164,15 +170,14 @@ TEST_P(PresetTest, FullRankAtRandomConfigurations) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Presets, PresetTest,
-                         ::testing::ValuesIn([] {
-                           std::vector<ArrayCase> v;
-                           for (const char* name :
-                                {"pyramid3", "pyramid4", "pyramid6", "roof4", "roof6"})
-                             for (double b : kBetasDeg) v.push_back({name, b});
-                           return v;
-                         }()),
-                         [](const auto& info) { return CaseName(info.param); });
+INSTANTIATE_TEST_SUITE_P(
+    Presets, PresetTest, ::testing::ValuesIn([] {
+      std::vector<ArrayCase> v;
+      for (const char* name : {"pyramid3", "pyramid4", "pyramid6", "roof4", "roof6"})
+        for (double b : kBetasDeg) v.push_back({name, b});
+      return v;
+    }()),
+    [](const auto& info) { return CaseName(info.param); });
 
 // ---- Preset geometry as documented in array.hpp -----------------------------------------
 
@@ -206,7 +211,8 @@ TEST(PresetGeometry, RoofHasTwoGroupsOfParallelAxesWithSpreadRotors) {
         EXPECT_LE((a.g().col(side * k + j) - g).norm(), 1e-15) << "roof" << n << " g";
         sum += a.h0().col(side * k + j);
         // Consecutive rotors of a group are 2π/k apart.
-        const Eigen::Vector3d h1 = a.h0().col(side * k + j), h2 = a.h0().col(side * k + (j + 1) % k);
+        const Eigen::Vector3d h1 = a.h0().col(side * k + j),
+                              h2 = a.h0().col(side * k + (j + 1) % k);
         EXPECT_NEAR(h1.dot(h2), std::cos(2 * kPi / k), 1e-14) << "roof" << n << " spread";
       }
       EXPECT_LE(sum.norm(), 1e-14) << "roof" << n << ": rotors of a group not evenly spread";
@@ -270,8 +276,8 @@ TEST_P(FixedVsDynamicTest, KinematicsAndEveryIndexOutputAgree) {
           IndexResult<kDynamic> rd;
           EvaluateIndex<4>(id, opt, fixed, VecN<4>(g), Order::kHessian, &wf, &rf);
           EvaluateIndex<kDynamic>(id, opt, dynamic, Eigen::VectorXd(g), Order::kHessian, &wd, &rd);
-          const std::string what = ToString(id) + "/" + ToString(mode) +
-                                   "/Th=" + std::to_string(th) + " at " + Vec(g);
+          const std::string what =
+              ToString(id) + "/" + ToString(mode) + "/Th=" + std::to_string(th) + " at " + Vec(g);
           EXPECT_LE(std::abs(rf.value - rd.value), tol * std::max(1.0, std::abs(rd.value))) << what;
           EXPECT_LE(RelError(rf.gradient, rd.gradient), tol) << what;
           EXPECT_LE(RelError(rf.hessian, rd.hessian), tol) << what;
@@ -377,16 +383,16 @@ TEST(BadInput, NonFiniteAngle) {
   IndexResult<4> rf;
   IndexWorkspace<kDynamic> wd;
   IndexResult<kDynamic> rd;
-  for (double bad : {std::numeric_limits<double>::quiet_NaN(),
-                     std::numeric_limits<double>::infinity(),
-                     -std::numeric_limits<double>::infinity()}) {
+  for (double bad :
+       {std::numeric_limits<double>::quiet_NaN(), std::numeric_limits<double>::infinity(),
+        -std::numeric_limits<double>::infinity()}) {
     for (int pos = 0; pos < 4; ++pos) {
       VecN<4> g = VecN<4>::Constant(0.3);
       g[pos] = bad;
       for (IndexId id : kAllIndexIds) {
         for (Order order : {Order::kValue, Order::kGradient, Order::kHessian}) {
-          ExpectInvalid([&] { EvaluateIndex<4>(id, {}, fixed, g, order, &wf, &rf); },
-                        "not finite", "fixed path");
+          ExpectInvalid([&] { EvaluateIndex<4>(id, {}, fixed, g, order, &wf, &rf); }, "not finite",
+                        "fixed path");
           ExpectInvalid(
               [&] {
                 EvaluateIndex<kDynamic>(id, {}, dynamic, Eigen::VectorXd(g), order, &wd, &rd);

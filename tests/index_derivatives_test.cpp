@@ -79,8 +79,8 @@ TEST_P(IndexDerivativesTest, ExactGradientAndHessianMatchFiniteDifferences) {
     const IndexResult<kDynamic> r = Evaluate(id_, exact, array_, g);
     const double h = 1e-5 * std::clamp(sigma3, 1e-3, 1.0);
     const RefFiniteDifferences fd = RefCentralDifferences(id_, array_, g, h);
-    const std::string at = ToString(id_) + " at gamma = " + Vec(g) +
-                           ", sigma3 = " + std::to_string(sigma3);
+    const std::string at =
+        ToString(id_) + " at gamma = " + Vec(g) + ", sigma3 = " + std::to_string(sigma3);
     EXPECT_LE(RelError(r.gradient, fd.gradient), kTolerance) << "vs FD gradient, " << at;
     EXPECT_LE(RelError(r.hessian, fd.hessian), kTolerance) << "vs FD Hessian, " << at;
     EXPECT_LE(RelError(r.hessian, r.hessian.transpose()), 1e-12) << "Hessian not symmetric, " << at;
@@ -118,7 +118,8 @@ TEST_P(IndexDerivativesTest, PaperModeGradientMatchesFiniteDifferencesAndExactMo
     EXPECT_LE(RelError(rp.gradient, fd.gradient), kTolerance) << "vs FD gradient at " << Vec(g);
     EXPECT_EQ(rp.value, re.value) << "value depends on the Hessian mode at " << Vec(g);
     // Same formulas in both modes ("the gradient is the same in both"); allow rounding only.
-    EXPECT_LE(RelError(rp.gradient, re.gradient), 1e-14) << "gradient differs by mode at " << Vec(g);
+    EXPECT_LE(RelError(rp.gradient, re.gradient), 1e-14)
+        << "gradient differs by mode at " << Vec(g);
     if (!modes_differ) {
       // V3, V5, V7: the paper's appendix formulas are exact.
       EXPECT_LE(RelError(rp.hessian, re.hessian), 1e-14) << "paper Hessian != exact at " << Vec(g);
@@ -163,7 +164,9 @@ TEST(IndexRegistry, FamiliesAndFlags) {
 
 TEST(FiniteDifference, CentralGradientAndJacobianOfAKnownFunction) {
   // f = x0³ + x0 x1 + sin x2; ∇f = (3x0² + x1, x0, cos x2).
-  auto f = [](const Eigen::VectorXd& x) { return x[0] * x[0] * x[0] + x[0] * x[1] + std::sin(x[2]); };
+  auto f = [](const Eigen::VectorXd& x) {
+    return x[0] * x[0] * x[0] + x[0] * x[1] + std::sin(x[2]);
+  };
   auto grad = [](const Eigen::VectorXd& x) {
     Eigen::VectorXd g(3);
     g << 3 * x[0] * x[0] + x[1], x[0], std::cos(x[2]);

@@ -98,8 +98,8 @@ TEST_P(IndexIdentitiesTest, OrdersAgreeAndWorkspaceReuseIsHarmless) {
           const IndexResult<kDynamic> rv = Evaluate(id, opt, array_, g, Order::kValue);
           const IndexResult<kDynamic> rg = Evaluate(id, opt, array_, g, Order::kGradient);
           const IndexResult<kDynamic> rh = Evaluate(id, opt, array_, g, Order::kHessian);
-          const std::string w = ToString(id) + "/" + ToString(mode) + " Th " +
-                                std::to_string(th) + " at " + Vec(g);
+          const std::string w =
+              ToString(id) + "/" + ToString(mode) + " Th " + std::to_string(th) + " at " + Vec(g);
           EXPECT_EQ(rv.value, rh.value) << w;
           EXPECT_EQ(rg.value, rh.value) << w;
           EXPECT_LE(RelError(rg.gradient, rh.gradient), 1e-14) << w;

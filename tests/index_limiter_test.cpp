@@ -22,17 +22,17 @@ TEST(LimiterEpsilon, RuleOfEq22) {
   const double inf = std::numeric_limits<double>::infinity();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   const std::vector<Row> rows = {
-      {0.5, 0.1, 1.0},    // above Th
-      {0.1, 0.1, 1.0},    // at Th: J ≥ Th
-      {inf, 0.1, 1.0},    //
-      {0.05, 0.1, 0.5},   // below Th: J/Th
-      {0.025, 0.1, 0.25}, //
-      {0.0, 0.1, 0.0},    //
-      {-1e-17, 0.1, 0.0}, // rounding below 0 counts as 0
-      {1e-3, 2.0, 5e-4},  //
-      {0.05, 0.0, 1.0},   // Th = 0: no limiter
-      {0.05, -1.0, 1.0},  // Th < 0: no limiter
-      {0.05, nan, 1.0},   // Th NaN: not > 0, no limiter
+      {0.5, 0.1, 1.0},     // above Th
+      {0.1, 0.1, 1.0},     // at Th: J ≥ Th
+      {inf, 0.1, 1.0},     //
+      {0.05, 0.1, 0.5},    // below Th: J/Th
+      {0.025, 0.1, 0.25},  //
+      {0.0, 0.1, 0.0},     //
+      {-1e-17, 0.1, 0.0},  // rounding below 0 counts as 0
+      {1e-3, 2.0, 5e-4},   //
+      {0.05, 0.0, 1.0},    // Th = 0: no limiter
+      {0.05, -1.0, 1.0},   // Th < 0: no limiter
+      {0.05, nan, 1.0},    // Th NaN: not > 0, no limiter
   };
   for (const Row& r : rows) {
     EXPECT_DOUBLE_EQ(LimiterEpsilon(r.J, r.th), r.expected) << "J = " << r.J << ", Th = " << r.th;

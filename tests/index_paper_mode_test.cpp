@@ -158,7 +158,8 @@ TEST_P(PaperModeFixedSizeTest, MatchesIndependentAppendixFormulas) {
 INSTANTIATE_TEST_SUITE_P(SigmaIndices, PaperModeFixedSizeTest,
                          ::testing::Combine(::testing::ValuesIn(kSigmaIndexIds),
                                             ::testing::Values(ArrayCase{"pyramid4", 30.0},
-                                                              ArrayCase{"pyramid4", kPaperSkew / kDeg},
+                                                              ArrayCase{"pyramid4",
+                                                                        kPaperSkew / kDeg},
                                                               ArrayCase{"roof4", 70.0})),
                          ParamName);
 

@@ -154,7 +154,7 @@ class RepeatedSingularValueTest : public ::testing::TestWithParam<RepeatedParam>
  protected:
   IndexId id_ = std::get<0>(GetParam());
   RepeatedPoint point_ = std::get<1>(GetParam());
-  Eigen::VectorXd gamma_ = Eigen::VectorXd::Constant(4, point_.a_deg * kDeg);
+  Eigen::VectorXd gamma_ = Eigen::VectorXd::Constant(4, point_.a_deg* kDeg);
 };
 
 TEST_P(RepeatedSingularValueTest, FiniteInBothModes) {
@@ -175,7 +175,9 @@ TEST_P(RepeatedSingularValueTest, ExactDerivativesAreThoseOfTheGroupMean) {
   const Eigen::VectorXd ng = RichardsonGradient(f, gamma_, 1e-3);
   const Eigen::MatrixXd nh = RichardsonHessian(f, gamma_, 1e-3);
   EXPECT_LE(RelError(r.gradient, ng), 1e-8) << "library " << Vec(r.gradient) << "\nFD " << Vec(ng);
-  EXPECT_LE(RelError(r.hessian, nh), 1e-7) << "library\n" << r.hessian << "\nFD of group mean\n" << nh;
+  EXPECT_LE(RelError(r.hessian, nh), 1e-7) << "library\n"
+                                           << r.hessian << "\nFD of group mean\n"
+                                           << nh;
 }
 
 TEST_P(RepeatedSingularValueTest, IndependentOfTheDecompositionBasis) {
@@ -205,7 +207,9 @@ TEST_P(RepeatedSingularValueTest, IndependentOfTheDecompositionBasis) {
       EXPECT_LE(RelError(x.gradient, P * base.gradient), 1e-12)
           << w << ": " << Vec(x.gradient) << " vs " << Vec(P * base.gradient);
       EXPECT_LE(RelError(x.hessian, P * base.hessian * P.transpose()), 1e-12)
-          << w << "\n" << x.hessian << "\nvs\n" << P * base.hessian * P.transpose();
+          << w << "\n"
+          << x.hessian << "\nvs\n"
+          << P * base.hessian * P.transpose();
     };
     Eigen::Matrix4d P = Eigen::Matrix4d::Identity();  // P^rot
     Eigen::Matrix4d cyc = Eigen::Matrix4d::Zero();    // (Pγ)_{i+1} = γ_i
@@ -217,9 +221,9 @@ TEST_P(RepeatedSingularValueTest, IndependentOfTheDecompositionBasis) {
           if (shift & (1 << k)) g[k] += kPi;
         const Eigen::Vector4d pg = P * g;
         EvaluateIndex<4>(id_, opt, model, VecN<4>(pg), Order::kHessian, &ws, &r);
-        expect_same(r, P,
-                    ToString(mode) + " rot " + std::to_string(rot) + " shift " +
-                        std::to_string(shift));
+        expect_same(
+            r, P,
+            ToString(mode) + " rot " + std::to_string(rot) + " shift " + std::to_string(shift));
       }
     }
     std::mt19937_64 rng(Seed("body-rotation"));

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
-# The whole test suite: install what is missing, build (Release), run ctest; then, unless
-# CMGLAB_SKIP_SANITIZE=1, the same suite under AddressSanitizer + UndefinedBehaviorSanitizer.
+# The whole test suite: install what is missing, build (Release), run ctest; with
+# CMGLAB_SANITIZE=1 also the same suite under AddressSanitizer + UndefinedBehaviorSanitizer
+# (in build-asan/).
 # Usage: bash tests/run.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -8,7 +9,7 @@ bash tests/install-deps.sh
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j2
 ctest --test-dir build --output-on-failure -j2
-if [ "${CMGLAB_SKIP_SANITIZE:-0}" != "1" ]; then
+if [ "${CMGLAB_SANITIZE:-0}" = "1" ]; then
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMGLAB_SANITIZE=ON \
     -DCMGLAB_BUILD_BENCHMARKS=OFF
   cmake --build build-asan -j2

@@ -35,7 +35,9 @@ constexpr double kStartWindow = 10.0, kFarLarger = 3.0, kRealisable = 1e-6, kTra
 double Ideal(int axis, double t) {
   const double k = 0.2, a = 0.1, b = 0.1 * (axis + 1);
   const double w0[3] = {0.01, 0.05, -0.01};
-  auto p = [&](double x) { return a * k * (k * std::sin(b * x) - b * std::cos(b * x)) / (k * k + b * b); };
+  auto p = [&](double x) {
+    return a * k * (k * std::sin(b * x) - b * std::cos(b * x)) / (k * k + b * b);
+  };
   return std::exp(-k * t) * (w0[axis] - p(0)) + p(t);
 }
 
@@ -43,8 +45,7 @@ struct Output {
   TempDir dir;
   Csv summary, sweep;
   std::filesystem::path folder;
-  explicit Output(const std::string& tag, const std::string& toml_text)
-      : dir("sc-claims-" + tag) {
+  explicit Output(const std::string& tag, const std::string& toml_text) : dir("sc-claims-" + tag) {
     const auto file = dir.path() / "spacecraft_control.toml";
     WriteFile(file, toml_text);
     RunExperimentFile(file.string(), Quiet(dir.path()));
@@ -82,7 +83,8 @@ Output* SpacecraftClaims::out_ = nullptr;
 double PeakRateAtStart(const Csv& series) {
   double peak = 0;
   for (size_t i = 0; i < series.rows.size(); ++i)
-    if (series.Num(i, "t") <= kStartWindow + 1e-9) peak = std::max(peak, series.Num(i, "rate_norm"));
+    if (series.Num(i, "t") <= kStartWindow + 1e-9)
+      peak = std::max(peak, series.Num(i, "rate_norm"));
   return peak;
 }
 
@@ -156,8 +158,8 @@ double MaxIdealDeviation(const Csv& s) {
   double worst = 0;
   for (size_t i = 0; i < s.rows.size(); ++i)
     for (int k = 0; k < 3; ++k)
-      worst = std::max(worst, std::abs(s.Num(i, "omega" + std::to_string(k + 1)) -
-                                       Ideal(k, s.Num(i, "t"))));
+      worst = std::max(
+          worst, std::abs(s.Num(i, "omega" + std::to_string(k + 1)) - Ideal(k, s.Num(i, "t"))));
   return worst;
 }
 

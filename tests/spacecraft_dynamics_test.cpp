@@ -132,7 +132,8 @@ TEST_P(ModelTest, Eq4MatchesIndependentTranscription) {
 // dL/dt + ω × L = τ_e along γ(t) = γ + γ̇t + ½γ̈t², ω(t) = ω + ω̇t, by central differences, with L
 // built on each model's own J_T. The consistent model satisfies it (it is derived from it). The
 // paper model keeps the (I_ch − I_cf) term of τ_i — which is −J̇_T(γ)ω — but not a turning J_T on
-// the left, so for it dL/dt + ω × L − τ_e = −J̇_T(γ) ω exactly, J̇_T = (I_ch − I_cf) Σ γ̇_i (f_i h_iᵀ + h_i f_iᵀ).
+// the left, so for it dL/dt + ω × L − τ_e = −J̇_T(γ) ω exactly, J̇_T = (I_ch − I_cf) Σ γ̇_i (f_i h_iᵀ
+// + h_i f_iᵀ).
 TEST_P(ModelTest, EulerEquationByFiniteDifferences) {
   const SpacecraftParameters p = Params(GetParam());
   const Array a = Pyramid();
@@ -274,8 +275,8 @@ TEST_P(ClosedLoopTest, TorqueExactLawGivesFirstOrderTracking) {
     const Eigen::Matrix3d J = RefInertia(m.params, a, s.gamma);
     // J_T ω̇ = −K_P J_T (ω − ω^e)
     EXPECT_LT((J * e.omega_dot - J * expected).norm(), 1e-12 * (J * expected).norm() + 1e-15)
-        << c.law << ": J w' = " << Vec(J * e.omega_dot) << ", -K_P J (w - w_e) = "
-        << Vec(J * expected);
+        << c.law << ": J w' = " << Vec(J * e.omega_dot)
+        << ", -K_P J (w - w_e) = " << Vec(J * expected);
     EXPECT_LT((RotatedKinematics(a, s.gamma).F * e.rates - e.u).norm(), 1e-12 * e.u.norm())
         << "the law should meet F rate = u";
   }
@@ -307,19 +308,20 @@ TEST_P(ClosedLoopTest, PreviousRatesOffByTheTauIDifference) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    Laws, ClosedLoopTest,
-    ::testing::Values(LoopCase{"pinv", IndexId::kV3, InertiaModel::kPaper},
-                      LoopCase{"pinv", IndexId::kV3, InertiaModel::kConsistent},
-                      LoopCase{"lee", IndexId::kV1, InertiaModel::kPaper},
-                      LoopCase{"lee", IndexId::kV2, InertiaModel::kPaper},
-                      LoopCase{"lee", IndexId::kV3, InertiaModel::kPaper},
-                      LoopCase{"lee", IndexId::kV3, InertiaModel::kConsistent},
-                      LoopCase{"lg", IndexId::kV3, InertiaModel::kPaper}),
-    [](const auto& info) {
-      return info.param.law + (info.param.law == "lee" ? ToString(info.param.index) : "") + "_" +
-             ToString(info.param.inertia);
-    });
+INSTANTIATE_TEST_SUITE_P(Laws, ClosedLoopTest,
+                         ::testing::Values(LoopCase{"pinv", IndexId::kV3, InertiaModel::kPaper},
+                                           LoopCase{"pinv", IndexId::kV3,
+                                                    InertiaModel::kConsistent},
+                                           LoopCase{"lee", IndexId::kV1, InertiaModel::kPaper},
+                                           LoopCase{"lee", IndexId::kV2, InertiaModel::kPaper},
+                                           LoopCase{"lee", IndexId::kV3, InertiaModel::kPaper},
+                                           LoopCase{"lee", IndexId::kV3, InertiaModel::kConsistent},
+                                           LoopCase{"lg", IndexId::kV3, InertiaModel::kPaper}),
+                         [](const auto& info) {
+                           return info.param.law +
+                                  (info.param.law == "lee" ? ToString(info.param.index) : "") +
+                                  "_" + ToString(info.param.inertia);
+                         });
 
 // The same identity must fail when the law does not meet the torque: a rate limit that binds.
 TEST(ClosedLoop, RateLimitBreaksTheIdentity) {
@@ -353,9 +355,9 @@ TEST(ClosedLoop, FixedAndDynamicSizeRunsAgree) {
     o.rho = 0.1;
     SpacecraftRunOptions ro;
     ro.duration = 20;
-    const SpacecraftRunResult r4 = RunRateControl<4>(
-        *MakeSteeringLaw<4>(o), SpacecraftModel<4>(Pyramid(), Params(im)), g0,
-        Eigen::Vector3d(0.01, 0.05, -0.01), ro);
+    const SpacecraftRunResult r4 =
+        RunRateControl<4>(*MakeSteeringLaw<4>(o), SpacecraftModel<4>(Pyramid(), Params(im)), g0,
+                          Eigen::Vector3d(0.01, 0.05, -0.01), ro);
     const SpacecraftRunResult rd = RunRateControl<kDynamic>(
         *MakeSteeringLaw<kDynamic>(o), SpacecraftModel<kDynamic>(Pyramid(), Params(im)),
         Eigen::VectorXd(g0), Eigen::Vector3d(0.01, 0.05, -0.01), ro);
@@ -377,16 +379,18 @@ TEST(ClosedLoop, RunTracksClosedFormSolution) {
   ro.control.tau_i = TauIMode::kFixedPoint;
   ro.control.tau_i_iterations = 4;
   const Eigen::Vector3d w0(0.01, 0.05, -0.01);
-  const SpacecraftRunResult r = RunRateControl<4>(
-      *MakeSteeringLaw<4>(o), m, Eigen::Vector4d(10 * kDeg, 55 * kDeg, 45 * kDeg, -10 * kDeg), w0,
-      ro);
+  const SpacecraftRunResult r =
+      RunRateControl<4>(*MakeSteeringLaw<4>(o), m,
+                        Eigen::Vector4d(10 * kDeg, 55 * kDeg, 45 * kDeg, -10 * kDeg), w0, ro);
   const double k = ro.control.K_P;
   double worst = 0;
   for (size_t j = 0; j < r.series.size(); ++j) {
     const double t = r.series.t[j];
     for (int i = 0; i < 3; ++i) {
       const double a = ro.control.reference.amplitude[i], b = ro.control.reference.frequency[i];
-      auto p = [&](double x) { return a * k * (k * std::sin(b * x) - b * std::cos(b * x)) / (k * k + b * b); };
+      auto p = [&](double x) {
+        return a * k * (k * std::sin(b * x) - b * std::cos(b * x)) / (k * k + b * b);
+      };
       const double ideal = std::exp(-k * t) * (w0[i] - p(0)) + p(t);
       worst = std::max(worst, std::abs(r.series.omega[3 * j + i] - ideal));
     }
@@ -423,10 +427,11 @@ TEST(SpacecraftOptions, InvalidInputsAreRejected) {
   const SpacecraftModel<4> m(Pyramid(), SpacecraftParameters{});
   const auto law = MakeSteeringLaw<4>(LawOptions{});
   SpacecraftRunOptions ro;
-  EXPECT_THROW(RunRateControl<kDynamic>(*MakeSteeringLaw<kDynamic>(LawOptions{}),
-                                        SpacecraftModel<kDynamic>(Pyramid(), SpacecraftParameters{}),
-                                        Eigen::VectorXd::Zero(3), Eigen::Vector3d::Zero(), ro),
-               std::invalid_argument);
+  EXPECT_THROW(
+      RunRateControl<kDynamic>(*MakeSteeringLaw<kDynamic>(LawOptions{}),
+                               SpacecraftModel<kDynamic>(Pyramid(), SpacecraftParameters{}),
+                               Eigen::VectorXd::Zero(3), Eigen::Vector3d::Zero(), ro),
+      std::invalid_argument);
 }
 
 // At γ = 0 the consistent J_T(γ) is the parameter J_T (the Table-1 value is the total there).

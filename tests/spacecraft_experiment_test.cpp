@@ -69,17 +69,17 @@ TEST(SpacecraftExperiment, QuickRunWritesTheFilesAndColumns) {
                         "series_I2_lee-V3.csv", "series_I1_lee-V1-rl0.5.csv"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
   const Csv summary = ReadCsv(out / "summary.csv");
-  for (const char* col : {"initial", "case", "rho", "max_condition_number",
-                          "mean_condition_number", "max_rate_norm", "rms_tracking_error",
-                          "final_tracking_error", "momentum_drift"})
+  for (const char* col :
+       {"initial", "case", "rho", "max_condition_number", "mean_condition_number", "max_rate_norm",
+        "rms_tracking_error", "final_tracking_error", "momentum_drift"})
     EXPECT_NE(std::find(summary.header.begin(), summary.header.end(), col), summary.header.end())
         << "summary.csv lacks " << col;
   EXPECT_EQ(summary.rows.size(), 2u * 14u) << "2 initial conditions x 14 cases";
   const Csv s = ReadCsv(out / "series_I1_lee-V1.csv");
-  const std::vector<std::string> want = {"t", "omega1", "omega2", "omega3", "omega_e1", "omega_e2",
-                                         "omega_e3", "gamma1", "gamma2", "gamma3", "gamma4",
-                                         "rate1", "rate2", "rate3", "rate4", "condition_number",
-                                         "rate_norm"};
+  const std::vector<std::string> want = {
+      "t",        "omega1", "omega2", "omega3",           "omega_e1", "omega_e2",
+      "omega_e3", "gamma1", "gamma2", "gamma3",           "gamma4",   "rate1",
+      "rate2",    "rate3",  "rate4",  "condition_number", "rate_norm"};
   for (size_t i = 0; i < want.size(); ++i) EXPECT_EQ(s.header.at(i), want[i]);
   ASSERT_EQ(s.rows.size(), 201u) << "--quick: 20 s at dt = 0.1 s, t = 0 and t = 20 included";
   EXPECT_DOUBLE_EQ(s.Num(200, "t"), 20.0);

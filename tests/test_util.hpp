@@ -179,9 +179,7 @@ inline RefSvd Svd(const Eigen::Matrix3Xd& F) {
 }
 
 // Smallest gap between consecutive singular values.
-inline double MinSigmaGap(const Eigen::Vector3d& s) {
-  return std::min(s[0] - s[1], s[1] - s[2]);
-}
+inline double MinSigmaGap(const Eigen::Vector3d& s) { return std::min(s[0] - s[1], s[1] - s[2]); }
 
 // Index values from singular values / A, as defined in NOTES §4.
 inline double IndexFromSvd(IndexId id, const Eigen::Vector3d& s, const Eigen::Matrix3d& A) {
@@ -299,8 +297,7 @@ inline bool AllFinite(const Eigen::MatrixXd& m) { return m.array().isFinite().al
 
 // One call of the general (dynamic-size) path.
 inline IndexResult<kDynamic> Evaluate(IndexId id, const IndexOptions& opt, const Array& array,
-                                      const Eigen::VectorXd& gamma,
-                                      Order order = Order::kHessian) {
+                                      const Eigen::VectorXd& gamma, Order order = Order::kHessian) {
   const ArrayModel<kDynamic> model(array);
   IndexWorkspace<kDynamic> ws;
   IndexResult<kDynamic> r;

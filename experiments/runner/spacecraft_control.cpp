@@ -1,7 +1,8 @@
 // Experiment "spacecraft_control" (paper §4.3, Figs. 5–6): angular-rate tracking with the
-// controller of eq. (25), each case's steering law, the dynamics of eqs. (4)–(5), RK4 at Δt = 0.1 s,
-// from each initial gimbal configuration (I1, I2). The paper tuned ρ of eq. (7) without giving it:
-// a ρ sweep per lee index picks ρ by the criterion of [rho_sweep] first, and the main cases use it.
+// controller of eq. (25), each case's steering law, the dynamics of eqs. (4)–(5), RK4 at Δt = 0.1
+// s, from each initial gimbal configuration (I1, I2). The paper tuned ρ of eq. (7) without giving
+// it: a ρ sweep per lee index picks ρ by the criterion of [rho_sweep] first, and the main cases use
+// it.
 //
 // Writes DIR/spacecraft_control/: series_<initial>_<case>.csv, summary.csv, summary.md,
 // rho_sweep.csv, and (with matplotlib) fig5_<I1>.png, fig6_<I2>.png, fig_all_<initial>.png,
@@ -52,7 +53,7 @@ struct Settings {
   // Claims.
   std::string reference_case = "pinv";
   double far_larger_factor = 3.0;
-  double realisable_torque = 1e-6;  // N m
+  double realisable_torque = 1e-6;   // N m
   double tracking_tolerance = 1e-6;  // rad/s
   // Figures.
   std::string fig5_initial = "I1", fig6_initial = "I2";
@@ -151,8 +152,8 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
 
   const ConfigTable sw = root.Table("rho_sweep");
   s.sweep = sw.Bool("enabled", true);
-  for (const auto& name : sw.Strings("indices", std::vector<std::string>{"V1", "V2", "V3", "V4",
-                                                                         "V5", "V6", "V7"})) {
+  for (const auto& name :
+       sw.Strings("indices", std::vector<std::string>{"V1", "V2", "V3", "V4", "V5", "V6", "V7"})) {
     try {
       const IndexId id = IndexIdFromString(name);
       if (std::find(s.sweep_indices.begin(), s.sweep_indices.end(), id) != s.sweep_indices.end())
@@ -162,15 +163,17 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
       sw.Fail("indices", e.what());
     }
   }
-  s.sweep_values =
-      sw.Numbers("values", std::vector<double>{0.01, 0.03, 0.1, 0.3, 1, 3, 10});
+  s.sweep_values = sw.Numbers("values", std::vector<double>{0.01, 0.03, 0.1, 0.3, 1, 3, 10});
   if (s.sweep && s.sweep_values.empty()) sw.Fail("values", "needs at least one value");
   for (double v : s.sweep_values)
     if (!(v >= 0)) sw.Fail("values", "entries must be >= 0");
   const std::string crit = sw.String("criterion", "mean_condition_number");
-  if (crit == "mean_condition_number") s.criterion = SweepCriterion::kMeanCondition;
-  else if (crit == "max_condition_number") s.criterion = SweepCriterion::kMaxCondition;
-  else sw.Fail("criterion", "must be \"mean_condition_number\" or \"max_condition_number\"");
+  if (crit == "mean_condition_number")
+    s.criterion = SweepCriterion::kMeanCondition;
+  else if (crit == "max_condition_number")
+    s.criterion = SweepCriterion::kMaxCondition;
+  else
+    sw.Fail("criterion", "must be \"mean_condition_number\" or \"max_condition_number\"");
   s.rate_bound = sw.Number("rate_bound", 1.0, Range::Positive());
 
   const ConfigTable cl = root.Table("claims");
@@ -184,7 +187,7 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
   s.fig5_initial = figs.String("fig5_initial", s.initials.front().name);
   s.fig6_initial = figs.String("fig6_initial", s.initials.back().name);
   for (const auto& [key, f] : {std::pair<std::string, std::string>{"fig5_initial", s.fig5_initial},
-                                {"fig6_initial", s.fig6_initial}}) {
+                               {"fig6_initial", s.fig6_initial}}) {
     bool found = false;
     for (const auto& i : s.initials) found |= i.name == f;
     if (!found) figs.Fail(key, "initial condition '" + f + "' is not in initial.names");
@@ -208,8 +211,7 @@ SpacecraftRunResult RunCase(const Settings& s, const LawOptions& o, const Initia
 }
 
 SpacecraftRunResult Run(const Settings& s, const LawOptions& o, const Initial& ic, bool record) {
-  return s.array.size() == 4 ? RunCase<4>(s, o, ic, record)
-                             : RunCase<kDynamic>(s, o, ic, record);
+  return s.array.size() == 4 ? RunCase<4>(s, o, ic, record) : RunCase<kDynamic>(s, o, ic, record);
 }
 
 // Closed-form solution of ω̇ = −K_P (ω − ω^e): the closed loop of eq. (25) when the torque is
@@ -272,15 +274,14 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
           max_peak = std::max(max_peak, st.max_condition_number);
           row.max_rate = std::max(row.max_rate, st.max_rate_norm);
         }
-        row.objective = s.criterion == SweepCriterion::kMeanCondition
-                            ? sum_mean / s.initials.size()
-                            : max_peak;
+        row.objective =
+            s.criterion == SweepCriterion::kMeanCondition ? sum_mean / s.initials.size() : max_peak;
         row.feasible = row.max_rate <= s.rate_bound;
         rows.push_back(sweep.size());
         sweep.push_back(row);
       }
-      // Lowest objective among the feasible ρ (ties: the smaller ρ, as listed first after
-      // sorting); none feasible: the ρ with the smallest peak rate.
+      // Lowest objective among the feasible ρ (ties: the smaller ρ); none feasible: the ρ with
+      // the smallest peak rate.
       size_t best = rows.front();
       bool any = false;
       for (size_t r : rows) {
@@ -298,28 +299,46 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
       sweep[best].chosen = true;
       chosen_rho[id] = sweep[best].rho;
       std::ostringstream line;
-      line << "spacecraft_control: rho sweep " << ToString(id) << ": chose rho = "
-           << sweep[best].rho << (any ? "" : " (no rho met the rate bound)");
+      line << "spacecraft_control: rho sweep " << ToString(id)
+           << ": chose rho = " << sweep[best].rho << (any ? "" : " (no rho met the rate bound)");
       Log(ctx, line.str());
     }
   }
 
   // ---- main cases -----------------------------------------------------------------------
-  std::vector<std::string> series_header = {"t", "omega1", "omega2", "omega3",
+  std::vector<std::string> series_header = {"t",        "omega1",   "omega2",  "omega3",
                                             "omega_e1", "omega_e2", "omega_e3"};
   for (int i = 1; i <= n; ++i) series_header.push_back("gamma" + std::to_string(i));
   for (int i = 1; i <= n; ++i) series_header.push_back("rate" + std::to_string(i));
-  for (const char* h : {"condition_number", "rate_norm", "tracking_error", "torque_error",
-                        "momentum_norm"})
+  for (const char* h :
+       {"condition_number", "rate_norm", "tracking_error", "torque_error", "momentum_norm"})
     series_header.push_back(h);
-  const std::vector<std::string> sum_header = {
-      "initial", "case", "law", "index", "hessian", "rho", "inertia_model",
-      "max_condition_number", "mean_condition_number", "condition_number_at_start_window",
-      "max_rate_norm", "mean_rate_norm", "max_rate_norm_start", "rms_tracking_error",
-      "max_tracking_error",
-      "final_tracking_error", "omega_deviation_reference", "omega_deviation_ideal",
-      "max_torque_error", "momentum_drift", "fallback_steps", "b_indefinite_steps",
-      "rate_limited_steps", "infinite_steps", "steps", "law_evaluations"};
+  const std::vector<std::string> sum_header = {"initial",
+                                               "case",
+                                               "law",
+                                               "index",
+                                               "hessian",
+                                               "rho",
+                                               "inertia_model",
+                                               "max_condition_number",
+                                               "mean_condition_number",
+                                               "condition_number_at_start_window",
+                                               "max_rate_norm",
+                                               "mean_rate_norm",
+                                               "max_rate_norm_start",
+                                               "rms_tracking_error",
+                                               "max_tracking_error",
+                                               "final_tracking_error",
+                                               "omega_deviation_reference",
+                                               "omega_deviation_ideal",
+                                               "max_torque_error",
+                                               "momentum_drift",
+                                               "fallback_steps",
+                                               "b_indefinite_steps",
+                                               "rate_limited_steps",
+                                               "infinite_steps",
+                                               "steps",
+                                               "law_evaluations"};
   CsvWriter summary(sum_header);
   std::vector<std::vector<std::string>> md;
 
@@ -351,8 +370,8 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
         csv.Row(row);
       }
       out.WriteText("series_" + ic.name + "_" + name + ".csv", csv.text());
-      ran.push_back({ic.name, name, o, r.stats, ser.t, ser.omega, ser.condition_number,
-                     ser.rate_norm});
+      ran.push_back(
+          {ic.name, name, o, r.stats, ser.t, ser.omega, ser.condition_number, ser.rate_norm});
       std::ostringstream line;
       line << "spacecraft_control: " << ic.name << " " << name << ": max condition number "
            << r.stats.max_condition_number << ", max |rate| " << r.stats.max_rate_norm
@@ -389,17 +408,29 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
     const SpacecraftRunStats& st = r.stats;
     const LawOptions& o = r.options;
     const bool lee = o.law == "lee";
-    const double cond_start =
-        start_row < static_cast<long>(r.condition_number.size()) ? r.condition_number[start_row] : nan;
-    std::vector<std::string> cells = {
-        r.initial, r.name, o.law, lee ? ToString(o.index) : "", lee ? ToString(o.hessian) : "",
-        lee ? FormatNumber(o.rho) : "", ToString(s.params.inertia),
-        FormatNumber(st.max_condition_number), FormatNumber(st.mean_condition_number),
-        FormatNumber(cond_start), FormatNumber(st.max_rate_norm), FormatNumber(st.mean_rate_norm),
-        FormatNumber(st.max_rate_norm_start), FormatNumber(st.rms_tracking_error),
-        FormatNumber(st.max_tracking_error), FormatNumber(st.final_tracking_error),
-        FormatNumber(dref), FormatNumber(dideal), FormatNumber(st.max_torque_error),
-        FormatNumber(st.momentum_drift)};
+    const double cond_start = start_row < static_cast<long>(r.condition_number.size())
+                                  ? r.condition_number[start_row]
+                                  : nan;
+    std::vector<std::string> cells = {r.initial,
+                                      r.name,
+                                      o.law,
+                                      lee ? ToString(o.index) : "",
+                                      lee ? ToString(o.hessian) : "",
+                                      lee ? FormatNumber(o.rho) : "",
+                                      ToString(s.params.inertia),
+                                      FormatNumber(st.max_condition_number),
+                                      FormatNumber(st.mean_condition_number),
+                                      FormatNumber(cond_start),
+                                      FormatNumber(st.max_rate_norm),
+                                      FormatNumber(st.mean_rate_norm),
+                                      FormatNumber(st.max_rate_norm_start),
+                                      FormatNumber(st.rms_tracking_error),
+                                      FormatNumber(st.max_tracking_error),
+                                      FormatNumber(st.final_tracking_error),
+                                      FormatNumber(dref),
+                                      FormatNumber(dideal),
+                                      FormatNumber(st.max_torque_error),
+                                      FormatNumber(st.momentum_drift)};
     for (long v : {st.fallback_steps, st.b_indefinite_steps, st.rate_limited_steps,
                    st.nonfinite_steps, st.steps, st.law_evaluations})
       cells.push_back(std::to_string(v));
@@ -409,10 +440,17 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
   out.WriteText("summary.csv", summary.text());
 
   // ---- ρ sweep file ---------------------------------------------------------------------
-  std::vector<std::string> sweep_header = {"index", "rho", "initial", "max_condition_number",
-                                           "mean_condition_number", "max_rate_norm",
-                                           "max_rate_norm_start", "rms_tracking_error",
-                                           "objective", "max_rate_norm_all", "feasible",
+  std::vector<std::string> sweep_header = {"index",
+                                           "rho",
+                                           "initial",
+                                           "max_condition_number",
+                                           "mean_condition_number",
+                                           "max_rate_norm",
+                                           "max_rate_norm_start",
+                                           "rms_tracking_error",
+                                           "objective",
+                                           "max_rate_norm_all",
+                                           "feasible",
                                            "chosen"};
   CsvWriter sweep_csv(sweep_header);
   std::vector<std::vector<std::string>> sweep_md;
@@ -446,16 +484,20 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
     << "Array " << s.array.name() << "; inertia model `" << ToString(s.params.inertia)
     << "`; J_T = diag(" << s.params.J_T(0, 0) << ", " << s.params.J_T(1, 1) << ", "
     << s.params.J_T(2, 2) << ") kg m², I_cf = " << s.params.I_cf << ", I_ch = " << s.params.I_ch
-    << ", I_cg = " << s.params.I_cg << ", I_wh = " << s.params.I_wh << " kg m², Omega = "
-    << s.params.Omega << " rad/s; K_P = " << c.K_P << "; omega0 = [" << s.omega0.transpose()
-    << "] rad/s; external torque " << (s.tau_e.IsZero() ? "none" : "on") << ". RK4, dt = "
-    << s.run.dt << " s, " << s.run.duration << " s; the steering law is evaluated at every RK4 "
+    << ", I_cg = " << s.params.I_cg << ", I_wh = " << s.params.I_wh
+    << " kg m², Omega = " << s.params.Omega << " rad/s; K_P = " << c.K_P << "; omega0 = ["
+    << FormatNumber(s.omega0[0]) << ", " << FormatNumber(s.omega0[1]) << ", "
+    << FormatNumber(s.omega0[2]) << "] rad/s; external torque "
+    << (s.tau_e.IsZero() ? "none" : "on") << ". RK4, dt = " << s.run.dt << " s, " << s.run.duration
+    << " s; the steering law is evaluated at every RK4 "
     << "stage. tau_i in eq. (25): `" << ToString(c.tau_i) << "`"
-    << (c.tau_i == TauIMode::kFixedPoint ? " (" + std::to_string(c.tau_i_iterations) + " law evaluations per stage)" : " (rates of the previous law evaluation)")
+    << (c.tau_i == TauIMode::kFixedPoint
+            ? " (" + std::to_string(c.tau_i_iterations) + " law evaluations per stage)"
+            : " (rates of the previous law evaluation)")
     << "; gamma_ddot: `" << ToString(c.gamma_ddot) << "`"
-    << (c.gamma_ddot == GammaDdotMode::kPrevious
-            ? " (finite difference of the previous step's stage-4 and stage-1 rates, held over the step)"
-            : " (zero)")
+    << (c.gamma_ddot == GammaDdotMode::kPrevious ? " (finite difference of the previous step's "
+                                                   "stage-4 and stage-1 rates, held over the step)"
+                                                 : " (zero)")
     << ".\n\nColumns: statistics over every step t_k = k dt (stage-1 values). "
     << "max_rate_norm_start and condition_number_at_start_window: over / at t <= "
     << s.run.start_window << " s. omega_deviation_reference: max_k,i |omega_i - omega_i of `"
@@ -464,7 +506,8 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
     << "the torque is met exactly; nan with external torque). max_torque_error: "
     << "max_k |F rate - u| I_wh Omega (N m) — the torque the law did not deliver. momentum_drift: "
     << "max_k ||L_k| - |L_0|| / |L_0| with L = J_T omega + I_cg G rate + I_wh Omega sum h; "
-    << "conserved only by the consistent model with the exact gamma_ddot (the prescribed-rate test), "
+    << "conserved only by the consistent model with the exact gamma_ddot (the prescribed-rate "
+       "test), "
     << "here it also measures the gamma_ddot / tau_i approximations and, with large rates, "
     << "RK4 at dt = " << s.run.dt << " s. Everything in this folder is bit-reproducible.\n\n"
     << MarkdownTable(sum_header, md);
@@ -543,8 +586,9 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
                        b3->stats.max_condition_number <= a->stats.max_condition_number;
     m << item++ << ". *From " << ic.name << ", V2 and V3 keep the condition number below the "
       << "no-null-motion case.* Criterion: time-mean and peak condition number of lee-V2 and "
-      << "lee-V3 below (peak: not above) " << s.reference_case << "'s. Measured mean / peak: "
-      << s.reference_case << " " << FormatNumber(a->stats.mean_condition_number) << " / "
+      << "lee-V3 below (peak: not above) " << s.reference_case
+      << "'s. Measured mean / peak: " << s.reference_case << " "
+      << FormatNumber(a->stats.mean_condition_number) << " / "
       << FormatNumber(a->stats.max_condition_number) << ", V2 "
       << FormatNumber(b2->stats.mean_condition_number) << " / "
       << FormatNumber(b2->stats.max_condition_number) << ", V3 "
@@ -557,9 +601,15 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
       << s.reference_case << " " << FormatNumber(a->stats.mean_rate_norm) << ", V2 "
       << FormatNumber(b2->stats.mean_rate_norm) << ", V3 " << FormatNumber(b3->stats.mean_rate_norm)
       << " rad/s; condition number at t = " << s.run.start_window << " s: " << s.reference_case
-      << " " << FormatNumber(a->condition_number.at(std::min<size_t>(start_row, a->condition_number.size() - 1)))
-      << ", V2 " << FormatNumber(b2->condition_number.at(std::min<size_t>(start_row, b2->condition_number.size() - 1)))
-      << ", V3 " << FormatNumber(b3->condition_number.at(std::min<size_t>(start_row, b3->condition_number.size() - 1)))
+      << " "
+      << FormatNumber(
+             a->condition_number.at(std::min<size_t>(start_row, a->condition_number.size() - 1)))
+      << ", V2 "
+      << FormatNumber(
+             b2->condition_number.at(std::min<size_t>(start_row, b2->condition_number.size() - 1)))
+      << ", V3 "
+      << FormatNumber(
+             b3->condition_number.at(std::min<size_t>(start_row, b3->condition_number.size() - 1)))
       << ".)\n";
   }
   {
@@ -583,16 +633,18 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
                           " N m, omega deviation " + FormatNumber(d) + " rad/s)");
       }
     }
-    m << item << ". *While the torque is realisable, the omega tracking is the same for every law.* "
+    m << item
+      << ". *While the torque is realisable, the omega tracking is the same for every law.* "
       << "Criterion: every run whose max torque error is <= " << s.realisable_torque
       << " N m has every omega component within " << s.tracking_tolerance << " rad/s of "
       << (ideal ? "the ideal closed loop omega' = -K_P (omega - omega_e)"
                 : "`" + s.reference_case + "`")
       << " at every step. Measured: " << exact.size() << " such runs, largest deviation "
-      << FormatNumber(worst) << " rad/s: "
-      << (worst <= s.tracking_tolerance ? "holds" : "does not hold") << ". Above the tolerance: "
-      << (over.empty() ? "none" : Join(over, "; ")) << ". Runs whose torque is not met: "
-      << (inexact.empty() ? "none" : Join(inexact, "; ")) << ".\n";
+      << FormatNumber(worst)
+      << " rad/s: " << (worst <= s.tracking_tolerance ? "holds" : "does not hold")
+      << ". Above the tolerance: " << (over.empty() ? "none" : Join(over, "; "))
+      << ". Runs whose torque is not met: " << (inexact.empty() ? "none" : Join(inexact, "; "))
+      << ".\n";
   }
   if (!s.skipped.empty()) {
     m << "\nSkipped cases:\n";

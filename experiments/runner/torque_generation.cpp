@@ -131,7 +131,8 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
   for (const char* h : {"b_indefinite_steps", "b_modified_steps", "limited_steps",
                         "fallback_steps", "infinite_steps", "steps", "excess_error_steps",
                         "excess_error_episodes", "excess_error_ill_conditioned_steps",
-                        "fraction_favourable", "ns_per_step", "mean_solve_us"})
+                        "fraction_favourable", "ns_per_step", "mean_solve_us",
+                        "max_rate_deviation"})
     sum_header.push_back(h);
   CsvWriter summary(sum_header);
   std::vector<std::vector<std::string>> md;
@@ -175,6 +176,7 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
     cells.push_back(FormatNumber(std::round(ns)));
     const double solve_us = st.solver_steps ? st.solver_time_us / st.solver_steps : 0;
     cells.push_back(FormatNumber(std::round(100 * solve_us) / 100));
+    cells.push_back(FormatNumber(st.max_solver_deviation));
     summary.RowMixed(cells);
     md.push_back(cells);
     ran.push_back(name);
@@ -196,7 +198,9 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
          "law[-index][-exact][-th<Th>][-floor][-rl<rate>][-<backend>]; lee cases without -exact "
          "use the paper's Hessian approximation; solver back-end cases (-ceres, -ipopt, -nlopt: "
          "eq. (8) solved numerically every step, problem 'full') always use the exact one, and "
-         "count in fallback_steps the steps where a solve failed and eq. (7) was used instead. "
+         "count in fallback_steps the steps where a solve failed and eq. (7) was used instead; "
+         "max_rate_deviation: their largest |rate - eq. (7) rate| at the same state (0 for the "
+         "analytic laws). "
          "excess_error_*: steps (and episodes of consecutive "
          "steps) with torque error > "
       << s.error_threshold << ", and of those the steps with condition number > " << s.ill_conditioned

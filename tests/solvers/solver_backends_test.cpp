@@ -61,6 +61,7 @@ void ExpectModelMatchesEq7(const std::string& backend, IndexId id, const Array& 
     ASSERT_FALSE(s.fallback) << backend << " fell back at gamma " << Vec(gamma);
     const double e = RelativeError(r.rates, ref);
     worst = std::max(worst, e);
+    EXPECT_NEAR(s.analytic_deviation, (r.rates - ref).norm(), 1e-14 * ref.norm());
     // 1e-8 on the paper's 4-CMG pyramid. With a 3-dimensional null space (pyramid6) the
     // line-search back-ends stop where φ's values no longer resolve the minimiser, ~1e-8
     // relative; there the bound is that resolution if it is larger (solver_test_util.hpp).
@@ -199,6 +200,7 @@ TEST_P(BackendTest, ForcedFailureFallsBackEveryStepAndTheRunGoesOn) {
   EXPECT_EQ(law->counters().solves, 500);
   EXPECT_EQ(law->counters().fallbacks, 500);
   EXPECT_EQ(law->counters().converged, 0);
+  EXPECT_EQ(run.stats.max_solver_deviation, 0.0) << "every step used eq. (7) itself";
 
   LawOptions analytic = lo;
   const auto ref_law = MakeSteeringLaw<4>(analytic);

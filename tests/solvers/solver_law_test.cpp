@@ -90,6 +90,7 @@ TEST(SolverLaw, UsesAConvergedSolution) {
   EXPECT_EQ(d.solver.termination, Termination::kConverged);
   EXPECT_EQ(d.solver.iterations, 3);
   EXPECT_NEAR((s.result.rates - s.analytic).norm(), 1e-3, 1e-14) << "the back-end's rates";
+  EXPECT_NEAR(d.solver.analytic_deviation, 1e-3, 1e-14) << "distance from eq. (7)";
   EXPECT_LE(d.solver.constraint_residual, 1e-14);
   EXPECT_TRUE(std::isfinite(d.solver.objective));
   EXPECT_GE(d.solver.time_us, 0.0);
@@ -122,6 +123,7 @@ TEST_P(SolverLawFailureTest, FallsBackToEq7AndCountsIt) {
       << Vec(s.result.rates) << " vs " << Vec(s.analytic);
   EXPECT_LE(d.solver.constraint_residual, 1e-14);
   EXPECT_TRUE(std::isfinite(d.solver.objective));
+  EXPECT_EQ(d.solver.analytic_deviation, 0.0) << "the fallback is eq. (7) itself";
   EXPECT_EQ(law->counters().fallbacks, 1);
   EXPECT_EQ(law->counters().converged, 0);
 }

@@ -34,10 +34,12 @@ bool SpacecraftParameters::IsValid(std::string* error) const {
     return false;
   };
   if (!J_T.allFinite()) return fail("J_T must be finite");
-  if ((J_T - J_T.transpose()).norm() > 1e-12 * (1 + J_T.norm())) return fail("J_T must be symmetric");
+  if ((J_T - J_T.transpose()).norm() > 1e-12 * (1 + J_T.norm()))
+    return fail("J_T must be symmetric");
   if (!(MinEigenvalue(J_T) > 0)) return fail("J_T must be positive definite");
   for (double v : {I_cf, I_ch, I_cg, I_wh})
-    if (!(v >= 0) || !std::isfinite(v)) return fail("CMG inertias I_cf, I_ch, I_cg, I_wh must be >= 0");
+    if (!(v >= 0) || !std::isfinite(v))
+      return fail("CMG inertias I_cf, I_ch, I_cg, I_wh must be >= 0");
   if (!(Omega > 0) || !std::isfinite(Omega)) return fail("wheel speed Omega must be > 0");
   return true;
 }
@@ -48,14 +50,15 @@ SpacecraftModel<N>::SpacecraftModel(const Array& a, const SpacecraftParameters& 
     : array(a), params(p), external_torque(tau_e) {
   std::string error;
   if (!p.IsValid(&error)) throw std::invalid_argument("spacecraft: " + error);
-  if (!tau_e.constant.allFinite() || !tau_e.amplitude.allFinite() ||
-      !tau_e.frequency.allFinite() || !tau_e.phase.allFinite())
+  if (!tau_e.constant.allFinite() || !tau_e.amplitude.allFinite() || !tau_e.frequency.allFinite() ||
+      !tau_e.phase.allFinite())
     throw std::invalid_argument("spacecraft: external torque parameters must be finite");
   // Σ I_c,i at γ = 0: I_cg G Gᵀ + I_ch H₀H₀ᵀ + I_cf F₀F₀ᵀ.
   const Mat3 cmg = p.I_cg * array.g * array.g.transpose() +
                    p.I_ch * array.h0 * array.h0.transpose() +
                    p.I_cf * array.f0 * array.f0.transpose();
   J_body = p.J_T - cmg;
+  J_T_llt.compute(p.J_T);
   if (p.inertia == InertiaModel::kConsistent && !(MinEigenvalue(J_body) > 0))
     throw std::invalid_argument(
         "spacecraft: J_body = J_T - sum of the CMG inertias at gamma = 0 is not positive definite");
@@ -65,8 +68,11 @@ template <int N>
 void ComputeSpacecraftState(const SpacecraftModel<N>& m, const VecN<N>& gamma,
                             SpacecraftState<N>* s) {
   ComputeKinematics(m.array, gamma, &s->kin);
+  s->h_sum = s->kin.H.rowwise().sum();
   if (m.params.inertia == InertiaModel::kPaper) {
     s->J = m.params.J_T;
+    s->J_llt = m.J_T_llt;
+    return;
   } else {
     // J_T(γ) = J_body + Σ (I_cg g gᵀ + I_ch h hᵀ + I_cf f fᵀ); Σ f fᵀ = A.
     const SpacecraftParameters& p = m.params;
@@ -79,48 +85,72 @@ void ComputeSpacecraftState(const SpacecraftModel<N>& m, const VecN<N>& gamma,
 }
 
 template <int N>
-Vec3 InternalTorque(const SpacecraftModel<N>& m, const SpacecraftState<N>& s, const Vec3& omega,
-                    const VecN<N>& rates, const VecN<N>& gamma_ddot) {
+Vec3 InternalTorqueFixed(const SpacecraftModel<N>& m, const SpacecraftState<N>& s,
+                         const Vec3& omega, const VecN<N>& gamma_ddot) {
+  // −I_cg Σ γ̈_i g_i − ω × I_wh Ω Σ h_i                                        eq. (5), in part
+  return -m.params.I_cg * (m.array.g * gamma_ddot) - m.wheel_momentum() * omega.cross(s.h_sum);
+}
+
+template <int N>
+Vec3 InternalTorqueRate(const SpacecraftModel<N>& m, const SpacecraftState<N>& s, const Vec3& omega,
+                        const VecN<N>& rates) {
   const SpacecraftParameters& p = m.params;
   const auto& k = s.kin;
-  // −I_cg Σ γ̈_i g_i − ω × Σ (I_cg γ̇_i g_i + I_wh Ω h_i)                         eq. (5), 1st–2nd
-  const Vec3 gimbal_momentum = p.I_cg * (m.array.g * rates);
-  const Vec3 wheel_momentum = m.wheel_momentum() * k.H.rowwise().sum();
-  Vec3 tau = -p.I_cg * (m.array.g * gamma_ddot) - omega.cross(gimbal_momentum + wheel_momentum);
+  // −ω × I_cg Σ γ̇_i g_i                                                        eq. (5), in part
+  Vec3 tau = -p.I_cg * omega.cross(m.array.g * rates);
   // −(I_ch − I_cf) Σ γ̇_i (f_i h_iᵀ + h_i f_iᵀ) ω = −(I_ch − I_cf) [F (γ̇ ∘ Hᵀω) + H (γ̇ ∘ Fᵀω)]
   const VecN<N> hw = k.H.transpose() * omega;
   const VecN<N> fw = k.F.transpose() * omega;
-  tau -= (p.I_ch - p.I_cf) * (k.F * rates.cwiseProduct(hw) + k.H * rates.cwiseProduct(fw));
+  tau.noalias() -=
+      (p.I_ch - p.I_cf) * (k.F * rates.cwiseProduct(hw) + k.H * rates.cwiseProduct(fw));
   return tau;
+}
+
+template <int N>
+Vec3 InternalTorque(const SpacecraftModel<N>& m, const SpacecraftState<N>& s, const Vec3& omega,
+                    const VecN<N>& rates, const VecN<N>& gamma_ddot) {
+  return InternalTorqueFixed(m, s, omega, gamma_ddot) + InternalTorqueRate(m, s, omega, rates);
+}
+
+template <int N>
+Vec3 AngularAccelerationWithTorque(const SpacecraftModel<N>& m, const SpacecraftState<N>& s,
+                                   const Vec3& omega, const VecN<N>& rates, const Vec3& tau) {
+  // J_T ω̇ = −ω × J_T ω − I_wh Ω F γ̇ + τ_i + τ_e                                     eq. (4)
+  const Vec3 rhs = -omega.cross(s.J * omega) - m.wheel_momentum() * (s.kin.F * rates) + tau;
+  return s.J_llt.solve(rhs);
 }
 
 template <int N>
 Vec3 AngularAcceleration(const SpacecraftModel<N>& m, const SpacecraftState<N>& s,
                          const Vec3& omega, const VecN<N>& rates, const VecN<N>& gamma_ddot,
                          const Vec3& tau_e) {
-  // J_T ω̇ = −ω × J_T ω − I_wh Ω F γ̇ + τ_i + τ_e                                     eq. (4)
-  const Vec3 rhs = -omega.cross(s.J * omega) - m.wheel_momentum() * (s.kin.F * rates) +
-                   InternalTorque(m, s, omega, rates, gamma_ddot) + tau_e;
-  return s.J_llt.solve(rhs);
+  return AngularAccelerationWithTorque(m, s, omega, rates,
+                                       InternalTorque(m, s, omega, rates, gamma_ddot) + tau_e);
 }
 
 template <int N>
 Vec3 AngularMomentum(const SpacecraftModel<N>& m, const SpacecraftState<N>& s, const Vec3& omega,
                      const VecN<N>& rates) {
   // L = J_T ω + I_cg Σ γ̇_i g_i + I_wh Ω Σ h_i                                             (*)
-  return s.J * omega + m.params.I_cg * (m.array.g * rates) +
-         m.wheel_momentum() * s.kin.H.rowwise().sum();
+  return s.J * omega + m.params.I_cg * (m.array.g * rates) + m.wheel_momentum() * s.h_sum;
 }
 
-#define CMGLAB_INSTANTIATE_SPACECRAFT(N)                                                        \
-  template struct SpacecraftModel<N>;                                                           \
-  template void ComputeSpacecraftState<N>(const SpacecraftModel<N>&, const VecN<N>&,            \
-                                          SpacecraftState<N>*);                                 \
-  template Vec3 InternalTorque<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,         \
-                                  const Vec3&, const VecN<N>&, const VecN<N>&);                 \
-  template Vec3 AngularAcceleration<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,    \
+#define CMGLAB_INSTANTIATE_SPACECRAFT(N)                                                          \
+  template struct SpacecraftModel<N>;                                                             \
+  template void ComputeSpacecraftState<N>(const SpacecraftModel<N>&, const VecN<N>&,              \
+                                          SpacecraftState<N>*);                                   \
+  template Vec3 InternalTorque<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,           \
+                                  const Vec3&, const VecN<N>&, const VecN<N>&);                   \
+  template Vec3 InternalTorqueFixed<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,      \
+                                       const Vec3&, const VecN<N>&);                              \
+  template Vec3 InternalTorqueRate<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,       \
+                                      const Vec3&, const VecN<N>&);                               \
+  template Vec3 AngularAccelerationWithTorque<N>(const SpacecraftModel<N>&,                       \
+                                                 const SpacecraftState<N>&, const Vec3&,          \
+                                                 const VecN<N>&, const Vec3&);                    \
+  template Vec3 AngularAcceleration<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,      \
                                        const Vec3&, const VecN<N>&, const VecN<N>&, const Vec3&); \
-  template Vec3 AngularMomentum<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,        \
+  template Vec3 AngularMomentum<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,          \
                                    const Vec3&, const VecN<N>&);
 
 CMGLAB_INSTANTIATE_SPACECRAFT(4)

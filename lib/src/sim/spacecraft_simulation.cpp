@@ -70,14 +70,24 @@ void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
                         const VecN<N>& gamma_ddot, ClosedLoopWorkspace<N>* ws,
                         ClosedLoopEvaluation<N>* out) {
   ComputeSpacecraftState(m, gamma, &ws->state);
-  out->omega_e = o.reference(t);
+  const SpacecraftState<N>& st = ws->state;
+  if (!(t == ws->reference_time)) {
+    ws->reference = o.reference(t);
+    ws->reference_time = t;
+  }
+  out->omega_e = ws->reference;
   out->tau_e = m.external_torque(t);
+  // Eq. (25) as u = (base + τ_i,rate(γ̇_est)) / (I_wh Ω), base = K_P J_T (ω − ω^e) − ω × J_T ω
+  // + τ_i,fixed; the plant's eq. (4) reuses J_T ω and τ_i,fixed.
+  const double hw = m.wheel_momentum();
+  const Vec3 Jw = st.J * omega;
+  const Vec3 tau_fixed = InternalTorqueFixed(m, st, omega, gamma_ddot);
+  const Vec3 base = o.K_P * (st.J * (omega - out->omega_e)) - omega.cross(Jw) + tau_fixed;
   const int evaluations = o.tau_i == TauIMode::kFixedPoint ? o.tau_i_iterations : 1;
   const bool diagnostics = ws->steer.diagnostics;
   out->rates = rate_estimate;
   for (int it = 0; it < evaluations; ++it) {
-    out->u =
-        RequiredTorque(m, ws->state, o.K_P, omega, out->omega_e, out->rates, gamma_ddot);
+    out->u = (base + InternalTorqueRate(m, st, omega, out->rates)) / hw;
     // Only the last iteration's diagnostics are reported.
     ws->steer.diagnostics = diagnostics && it + 1 == evaluations;
     law.Compute(m.array, gamma, out->u, t, &ws->steer, &ws->steer_result);
@@ -85,14 +95,16 @@ void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
   }
   ws->steer.diagnostics = diagnostics;
   out->law_evaluations = evaluations;
-  out->omega_dot =
-      AngularAcceleration(m, ws->state, omega, out->rates, gamma_ddot, out->tau_e);
+  // J_T ω̇ = −ω × J_T ω − I_wh Ω F γ̇ + τ_i(γ̇, γ̈) + τ_e                                eq. (4)
+  const Vec3 rhs = -omega.cross(Jw) - hw * (st.kin.F * out->rates) + tau_fixed +
+                   InternalTorqueRate(m, st, omega, out->rates) + out->tau_e;
+  out->omega_dot = st.J_llt.solve(rhs);
 }
 
 template <int N>
 SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
-                                         const VecN<N>& gamma0, const Vec3& omega0,
-                                         const SpacecraftRunOptions& o) {
+                                   const VecN<N>& gamma0, const Vec3& omega0,
+                                   const SpacecraftRunOptions& o) {
   std::string error;
   if (!o.control.IsValid(&error)) throw std::invalid_argument("spacecraft run: " + error);
   if (!(o.dt > 0) || !std::isfinite(o.dt) || !(o.duration >= 0) || !std::isfinite(o.duration))
@@ -161,14 +173,15 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
     }
     s.max_rate_norm = std::max(s.max_rate_norm, rate_norm);
     sum_rate += rate_norm;
-    if (t <= o.start_window + 1e-9 * dt) s.max_rate_norm_start = std::max(s.max_rate_norm_start, rate_norm);
+    if (t <= o.start_window + 1e-9 * dt)
+      s.max_rate_norm_start = std::max(s.max_rate_norm_start, rate_norm);
     sum_err2 += err * err;
     s.max_tracking_error = std::max(s.max_tracking_error, err);
     s.final_tracking_error = err;
     s.max_torque_error = std::max(s.max_torque_error, torque_err);
     if (s.initial_momentum_norm > 0)
-      s.momentum_drift =
-          std::max(s.momentum_drift, std::abs(L - s.initial_momentum_norm) / s.initial_momentum_norm);
+      s.momentum_drift = std::max(s.momentum_drift,
+                                  std::abs(L - s.initial_momentum_norm) / s.initial_momentum_norm);
     s.fallback_steps += r.diagnostics.fallback;
     s.b_indefinite_steps += r.diagnostics.b_indefinite;
     s.rate_limited_steps += r.diagnostics.rate_limited;
@@ -210,8 +223,8 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
     // γ̈ held over the next step: finite difference of this step's rates (t_{k+1} minus t_k).
     if (use_alpha) alpha = (e4.rates - e1.rates) / dt;
     if (!omega.allFinite() || !gamma.allFinite())
-      throw std::runtime_error("spacecraft run: state became non-finite at t = " +
-                               std::to_string(t + dt) + " s");
+      throw std::runtime_error(
+          "spacecraft run: state became non-finite at t = " + std::to_string(t + dt) + " s");
   }
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.steps = steps;
@@ -272,19 +285,19 @@ PrescribedRunResult RunPrescribedGimbals(
   return res;
 }
 
-#define CMGLAB_INSTANTIATE_SPACECRAFT_SIM(N)                                                   \
-  template Vec3 RequiredTorque<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&, double, \
-                                  const Vec3&, const Vec3&, const VecN<N>&, const VecN<N>&);   \
-  template void EvaluateClosedLoop<N>(const SteeringLaw<N>&, const SpacecraftModel<N>&,        \
-                                      const RateControlOptions&, double, const Vec3&,          \
-                                      const VecN<N>&, const VecN<N>&, const VecN<N>&,          \
-                                      ClosedLoopWorkspace<N>*, ClosedLoopEvaluation<N>*);      \
-  template SpacecraftRunResult RunRateControl<N>(                                        \
-      const SteeringLaw<N>&, const SpacecraftModel<N>&, const VecN<N>&, const Vec3&,           \
-      const SpacecraftRunOptions&);                                                            \
-  template PrescribedRunResult RunPrescribedGimbals<N>(                                        \
-      const SpacecraftModel<N>&, const Vec3&,                                                  \
-      const std::function<void(double, VecN<N>*, VecN<N>*, VecN<N>*)>&,                        \
+#define CMGLAB_INSTANTIATE_SPACECRAFT_SIM(N)                                                       \
+  template Vec3 RequiredTorque<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&, double,    \
+                                  const Vec3&, const Vec3&, const VecN<N>&, const VecN<N>&);       \
+  template void EvaluateClosedLoop<N>(const SteeringLaw<N>&, const SpacecraftModel<N>&,            \
+                                      const RateControlOptions&, double, const Vec3&,              \
+                                      const VecN<N>&, const VecN<N>&, const VecN<N>&,              \
+                                      ClosedLoopWorkspace<N>*, ClosedLoopEvaluation<N>*);          \
+  template SpacecraftRunResult RunRateControl<N>(const SteeringLaw<N>&, const SpacecraftModel<N>&, \
+                                                 const VecN<N>&, const Vec3&,                      \
+                                                 const SpacecraftRunOptions&);                     \
+  template PrescribedRunResult RunPrescribedGimbals<N>(                                            \
+      const SpacecraftModel<N>&, const Vec3&,                                                      \
+      const std::function<void(double, VecN<N>*, VecN<N>*, VecN<N>*)>&,                            \
       const PrescribedRunOptions&);
 
 CMGLAB_INSTANTIATE_SPACECRAFT_SIM(4)

@@ -55,6 +55,8 @@ TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<
     s.solver_steps += d.solver_used;
     s.solver_fallback_steps += d.solver.fallback;
     s.solver_time_us += d.solver.time_us;
+    if (d.solver_used && std::isfinite(d.solver.analytic_deviation))
+      s.max_solver_deviation = std::max(s.max_solver_deviation, d.solver.analytic_deviation);
     s.limited_steps += d.epsilon < 1.0;
     s.rate_limited_steps += d.rate_limited;
     s.singular_steps += d.singular;

@@ -120,11 +120,14 @@ bool SolverLaw<N>::Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResu
   s = SolverSummary{};
   ++counters_.steps;
 
+  // Eq. (7) at this state: the fallback, a warm start, and the reference of analytic_deviation.
+  VecN<N> analytic;
+  const bool have_analytic = p.AnalyticRates(&analytic);
   VecN<N> start;
   if (solver_.warm_start == WarmStart::kPreviousStep && have_previous_ && previous_.size() == n) {
     start = p.ProjectOntoConstraint(previous_);
-  } else if (solver_.warm_start == WarmStart::kAnalytic && p.AnalyticRates(&start)) {
-    start = p.ProjectOntoConstraint(start);
+  } else if (solver_.warm_start == WarmStart::kAnalytic && have_analytic) {
+    start = p.ProjectOntoConstraint(analytic);
   } else {
     start = p.minimum_norm_rates();
   }
@@ -160,12 +163,17 @@ bool SolverLaw<N>::Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResu
     s.fallback = true;
     ++counters_.fallbacks;
     // Eq. (7); if it fails too, NaN rates make SteeringLaw::Compute use the pseudo-inverse.
-    if (!p.AnalyticRates(&rates)) rates.setConstant(n, std::numeric_limits<double>::quiet_NaN());
+    if (have_analytic) {
+      rates = analytic;
+    } else {
+      rates.setConstant(n, std::numeric_limits<double>::quiet_NaN());
+    }
     if (!p.Evaluate(rates, &objective, nullptr, nullptr))
       objective = std::numeric_limits<double>::quiet_NaN();
   }
   s.objective = objective;
   s.constraint_residual = p.ConstraintResidual(rates);
+  if (have_analytic && rates.allFinite()) s.analytic_deviation = (rates - analytic).norm();
   counters_.iterations += s.iterations;
   counters_.time_us += s.time_us;
   if (rates.allFinite()) {

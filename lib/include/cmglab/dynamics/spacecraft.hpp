@@ -96,7 +96,8 @@ struct SpacecraftModel {
   ArrayModel<N> array;
   SpacecraftParameters params;
   ExternalTorque external_torque;
-  Mat3 J_body;  // J_T − Σ I_c,i(0) (used by kConsistent only)
+  Mat3 J_body;               // J_T − Σ I_c,i(0) (used by kConsistent only)
+  Eigen::LLT<Mat3> J_T_llt;  // factor of the constant J_T (kPaper)
   double wheel_momentum() const { return params.I_wh * params.Omega; }  // I_wh Ω (N m s)
   int size() const { return array.size(); }
 };
@@ -105,6 +106,7 @@ struct SpacecraftModel {
 template <int N>
 struct SpacecraftState {
   Kinematics<N> kin;
+  Vec3 h_sum;  // Σ h_i
   Mat3 J;
   Eigen::LLT<Mat3> J_llt;
 };
@@ -114,16 +116,31 @@ template <int N>
 void ComputeSpacecraftState(const SpacecraftModel<N>& m, const VecN<N>& gamma,
                             SpacecraftState<N>* s);
 
-// τ_i of eq. (5) for rates γ̇ and accelerations γ̈ (in the state's configuration).
+// τ_i of eq. (5) for rates γ̇ and accelerations γ̈ (in the state's configuration), and its two
+// parts τ_i = InternalTorqueFixed + InternalTorqueRate:
+//   fixed: −I_cg Σ γ̈_i g_i − ω × I_wh Ω Σ h_i                           (no γ̇)
+//   rate:  −ω × I_cg Σ γ̇_i g_i − (I_ch − I_cf) Σ γ̇_i (f_i h_iᵀ + h_i f_iᵀ) ω   (linear in γ̇;
+//          what makes the controller of eq. (25) implicit)
 template <int N>
 Vec3 InternalTorque(const SpacecraftModel<N>& m, const SpacecraftState<N>& s, const Vec3& omega,
                     const VecN<N>& rates, const VecN<N>& gamma_ddot);
+template <int N>
+Vec3 InternalTorqueFixed(const SpacecraftModel<N>& m, const SpacecraftState<N>& s,
+                         const Vec3& omega, const VecN<N>& gamma_ddot);
+template <int N>
+Vec3 InternalTorqueRate(const SpacecraftModel<N>& m, const SpacecraftState<N>& s, const Vec3& omega,
+                        const VecN<N>& rates);
 
 // ω̇ from eq. (4): J_T ω̇ = −ω × J_T ω − I_wh Ω F γ̇ + τ_i(γ̇, γ̈) + τ_e.
 template <int N>
 Vec3 AngularAcceleration(const SpacecraftModel<N>& m, const SpacecraftState<N>& s,
                          const Vec3& omega, const VecN<N>& rates, const VecN<N>& gamma_ddot,
                          const Vec3& tau_e);
+
+// The same with τ = τ_i + τ_e given: J_T ω̇ = −ω × J_T ω − I_wh Ω F γ̇ + τ.
+template <int N>
+Vec3 AngularAccelerationWithTorque(const SpacecraftModel<N>& m, const SpacecraftState<N>& s,
+                                   const Vec3& omega, const VecN<N>& rates, const Vec3& tau);
 
 // Total angular momentum (*) in body components: J_T ω + I_cg G γ̇ + I_wh Ω Σ h_i, with the
 // model's J_T (constant for kPaper, J_T(γ) for kConsistent).

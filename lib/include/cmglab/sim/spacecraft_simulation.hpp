@@ -35,6 +35,7 @@
 #pragma once
 
 #include <functional>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -86,15 +87,18 @@ struct ClosedLoopWorkspace {
   SpacecraftState<N> state;
   SteerWorkspace<N> steer;
   SteerResult<N> steer_result;
+  // ω^e at the last time asked (RK4 stages 2 and 3 share a time).
+  double reference_time = std::numeric_limits<double>::quiet_NaN();
+  Vec3 reference = Vec3::Zero();
 };
 
 template <int N>
 struct ClosedLoopEvaluation {
-  Vec3 omega_dot;      // eq. (4) with the law's rates
-  VecN<N> rates;       // γ̇ from the law
-  Vec3 u;              // eq. (25) as given to the law (last iteration)
-  Vec3 omega_e;        // ω^e(t)
-  Vec3 tau_e;          // τ_e(t)
+  Vec3 omega_dot;  // eq. (4) with the law's rates
+  VecN<N> rates;   // γ̇ from the law
+  Vec3 u;          // eq. (25) as given to the law (last iteration)
+  Vec3 omega_e;    // ω^e(t)
+  Vec3 tau_e;      // τ_e(t)
   int law_evaluations = 0;
 };
 
@@ -109,8 +113,8 @@ void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
                         ClosedLoopEvaluation<N>* out);
 
 struct SpacecraftRunOptions {
-  double dt = 0.1;         // s, RK4 step (paper)
-  double duration = 200;   // s (NOTES.md §5: the paper gives no horizon; 200 s chosen)
+  double dt = 0.1;           // s, RK4 step (paper)
+  double duration = 200;     // s (NOTES.md §5: the paper gives no horizon; 200 s chosen)
   double start_window = 10;  // s: max_rate_norm_start is the peak ‖γ̇‖ over [0, start_window]
   RateControlOptions control;
   bool record = true;  // keep the per-step series (off for timing)
@@ -130,10 +134,10 @@ struct SpacecraftRunStats {
   long steps = 0;
   long law_evaluations = 0;
   double max_condition_number = 0, mean_condition_number = 0;  // finite values only
-  double max_rate_norm = 0;        // max ‖γ̇_k‖ (rad/s)
-  double mean_rate_norm = 0;       // mean ‖γ̇_k‖
-  double max_rate_norm_start = 0;  // over t_k ≤ start_window
-  double rms_tracking_error = 0;   // sqrt(mean ‖ω_k − ω^e(t_k)‖²)
+  double max_rate_norm = 0;                                    // max ‖γ̇_k‖ (rad/s)
+  double mean_rate_norm = 0;                                   // mean ‖γ̇_k‖
+  double max_rate_norm_start = 0;                              // over t_k ≤ start_window
+  double rms_tracking_error = 0;  // sqrt(mean ‖ω_k − ω^e(t_k)‖²)
   double max_tracking_error = 0, final_tracking_error = 0;
   // Largest |F γ̇_k − u_k| · I_wh Ω: torque asked of the law and not delivered (N m).
   double max_torque_error = 0;
@@ -155,8 +159,8 @@ struct SpacecraftRunResult {
 // Throws std::invalid_argument for invalid options or sizes.
 template <int N>
 SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
-                                         const VecN<N>& gamma0, const Vec3& omega0,
-                                         const SpacecraftRunOptions& options);
+                                   const VecN<N>& gamma0, const Vec3& omega0,
+                                   const SpacecraftRunOptions& options);
 
 // ---- Controller off: gimbals at prescribed angles γ(t) (with γ̇(t), γ̈(t)) -------------------
 

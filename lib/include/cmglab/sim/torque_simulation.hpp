@@ -53,6 +53,7 @@ struct TorqueRunStats {
   // in fallback_steps), and the summed wall time of its solves in µs (not bit-reproducible).
   long solver_steps = 0, solver_fallback_steps = 0;
   double solver_time_us = 0;
+  double max_solver_deviation = 0;  // max SolverSummary::analytic_deviation (finite ones)
   Eigen::VectorXd final_gamma;
   double seconds = 0;  // wall time of the loop (not bit-reproducible)
 };

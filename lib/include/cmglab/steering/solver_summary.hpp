@@ -38,6 +38,10 @@ struct SolverSummary {
   double objective = std::numeric_limits<double>::quiet_NaN();
   // ‖F γ̇ − u‖₂ at the same rates.
   double constraint_residual = std::numeric_limits<double>::quiet_NaN();
+  // ‖γ̇ − γ̇₇‖₂: how far the returned rates are from eq. (7) with ρ = 1 at the same state (0 after
+  // a fallback; NaN where eq. 7 fails). For `model` a solver error, for `full` the part of eq. (8)
+  // that eq. (7)'s quadratic model misses.
+  double analytic_deviation = std::numeric_limits<double>::quiet_NaN();
   // Wall time of the back-end's Solve call in microseconds (0 if it was not called).
   double time_us = 0;
   // The eq. (7) rates replaced the solver's: it did not converge, threw or returned non-finite
