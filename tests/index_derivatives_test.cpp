@@ -26,7 +26,7 @@ constexpr double kRepeatedGap = 1e-6;
 constexpr int kMaxExcludedPerCase = 1;
 
 // Every configuration is checked against central differences of the independent reference
-// (RefIndexFirstOrder: JacobiSVD of F) with the library's step rule h = 1e-5·clamp(σ3, 1e-3, 1).
+// (RefIndexFirstOrder: JacobiSVD of F) with the σ-scaled step h = 1e-5·clamp(σ3, 1e-3, 1).
 // It is also checked with the library's CheckIndexDerivatives, except when σ3 < kCheckerSigma:
 // there the library's values carry noise ≈ ε·λ1/λ3 relative (σ3 and det A come from A = F Fᵀ,
 // which squares the conditioning), and the checker's σ-scaled step turns that noise into errors
@@ -194,9 +194,16 @@ TEST(FiniteDifference, CheckerDetectsAWrongHessianAndScalesItsStep) {
   EXPECT_GT(rep.hessian_error, 1e-3) << rep.message;
   EXPECT_LE(rep.gradient_error, 1e-6) << rep.message;
   EXPECT_NE(rep.message.find("FAILED"), std::string::npos) << rep.message;
-  // The step is scaled with σ3 (clamped to [1e-3, 1]).
-  const RefSvd svd = Svd(RotatedKinematics(array, g).F);
-  EXPECT_NEAR(rep.step, 1e-5 * std::clamp(svd.sigma[2], 1e-3, 1.0), 1e-17);
+  // The step shrinks with σ3 when scale_step_with_sigma is set (finite_difference.hpp), and is
+  // FiniteDifferenceOptions::step otherwise.
+  const Eigen::VectorXd near = Deg({0, -85, 0, 95});  // I1, σ3 ≈ 0.036
+  const DerivativeCheckReport rep_near = CheckIndexDerivatives(IndexId::kV1, {}, array, near);
+  EXPECT_LE(rep.step, 1e-5);
+  EXPECT_LT(rep_near.step, rep.step) << "step not scaled with sigma3";
+  FiniteDifferenceOptions fixed;
+  fixed.scale_step_with_sigma = false;
+  fixed.step = 3e-6;
+  EXPECT_EQ(CheckIndexDerivatives(IndexId::kV1, {}, array, near, fixed).step, 3e-6);
   // The numeric gradient is what an independent central difference of the value gives.
   Eigen::VectorXd own(4);
   for (int i = 0; i < 4; ++i) {

@@ -161,8 +161,9 @@ INSTANTIATE_TEST_SUITE_P(Presets, IndexIdentitiesTest, ::testing::ValuesIn(AllAr
 
 class ResultFieldsTest : public ::testing::TestWithParam<IndexId> {};
 
-TEST_P(ResultFieldsTest, SingularValuesAndConditionNumberFilledForEveryIndex) {
-  // index.hpp: IndexResult::singular_values "σ1 ≥ σ2 ≥ σ3 (filled for every index)";
+TEST_P(ResultFieldsTest, SingularValuesAndConditionNumberFilledForSigmaIndices) {
+  // index.hpp: IndexResult::singular_values are filled by the σ-based indices (the others do not
+  // pay for an eigen-solve; ComputeConditioning fills them);
   // condition_number = σ1/σ3.
   const Array array = MakePyramid(4, kPaperSkew);
   std::mt19937_64 rng(Seed("fields/" + ToString(GetParam())));
@@ -178,7 +179,34 @@ TEST_P(ResultFieldsTest, SingularValuesAndConditionNumberFilledForEveryIndex) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AllIndices, ResultFieldsTest, ::testing::ValuesIn(kAllIndexIds),
+// ComputeConditioning fills σ, det and κ after any index evaluation (on ws->kin).
+class ConditioningTest : public ::testing::TestWithParam<IndexId> {};
+
+TEST_P(ConditioningTest, ComputeConditioningAfterAnyIndexMatchesIndependentSvd) {
+  const Array array = MakePyramid(4, kPaperSkew);
+  const ArrayModel<4> model(array);
+  IndexWorkspace<4> ws;
+  IndexResult<4> r;
+  std::mt19937_64 rng(Seed("conditioning/" + ToString(GetParam())));
+  for (int s = 0; s < 50; ++s) {
+    const Eigen::VectorXd g = RandomGamma(rng, 4);
+    const RefKinematics k = RotatedKinematics(array, g);
+    const RefSvd svd = Svd(k.F);
+    const double tol = SvdTolerance(svd.sigma), kappa = svd.sigma[0] / svd.sigma[2];
+    EvaluateIndex<4>(GetParam(), {}, model, VecN<4>(g), Order::kHessian, &ws, &r);
+    ComputeConditioning(&ws, &r);
+    ASSERT_LE(RelError(r.singular_values, svd.sigma), tol)
+        << ToString(GetParam()) << " at " << Vec(g) << ": " << Vec(r.singular_values);
+    ASSERT_NEAR(r.condition_number, kappa, tol * kappa) << Vec(g);
+    ASSERT_NEAR(r.det, std::pow(svd.sigma.prod(), 2), 16 * kEps * std::pow(k.A.norm(), 3))
+        << Vec(g);
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(AllIndices, ConditioningTest, ::testing::ValuesIn(kAllIndexIds),
+                         [](const auto& info) { return IndexName(info.param); });
+
+INSTANTIATE_TEST_SUITE_P(SigmaIndices, ResultFieldsTest, ::testing::ValuesIn(kSigmaIndexIds),
                          [](const auto& info) { return IndexName(info.param); });
 
 }  // namespace

@@ -318,7 +318,7 @@ TEST(LeeLaw, DetectsIndefiniteBAndFloorRemedy) {
     const Eigen::VectorXd ref =
         Bi * F.transpose() * (F * Bi * F.transpose()).inverse() * (u + F * Bi * n) - Bi * n;
     EXPECT_LE((rf.rates - ref).norm(), 1e-8 * std::max(1.0, ref.norm()));
-    EXPECT_LE((F * rf.rates - u).norm(), 1e-9);
+    EXPECT_LE((F * rf.rates - u).norm(), 1e-10 * std::max(1.0, F.norm() * rf.rates.norm()));
   }
   EXPECT_GT(indefinite, 5) << "the scenario must produce indefinite B";
 }

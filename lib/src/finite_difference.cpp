@@ -46,7 +46,8 @@ DerivativeCheckReport CheckIndexDerivatives(IndexId id, const IndexOptions& opti
   double h = fd.step;
   if (fd.scale_step_with_sigma) {
     ComputeConditioning(&ws, &r);
-    h *= std::clamp(r.singular_values[2], 1e-3, 1.0);
+    // Truncation error grows like (h/σ3)², rounding like ε/(h σ3^k): a step ∝ √σ3 balances them.
+    h *= std::sqrt(std::clamp(r.singular_values[2], 1e-6, 1.0));
   }
   rep.step = h;
   auto value = [&](const Eigen::VectorXd& x) {

@@ -216,6 +216,29 @@ TEST(SolverLaw, SingularConfigurationUsesThePseudoInverse) {
   EXPECT_TRUE(r.rates.allFinite());
 }
 
+// B = W + cB̂ indefinite is reported as the analytic law reports it (near singular I1, V1).
+TEST(SolverLaw, ReportsAnIndefiniteModelHessianAsLeeDoes) {
+  const ArrayModel<4> model(MakePyramid(4, kPaperSkew));
+  const VecN<4> i1 = Deg({0, -85, 0, 95});
+  const Vec3 u(0.1, 0.2, -0.1);
+  for (IndexId id : {IndexId::kV1, IndexId::kV3, IndexId::kV7}) {
+    const auto lee = MakeSteeringLaw<4>(LeeOptions(id));
+    const auto law = MakeSolverLaw<4>(LeeOptions(id), ModelOptions(),
+                                      std::make_unique<FakeBackend>(ShiftedSolution(0)));
+    SteerWorkspace<4> ws;
+    SteerResult<4> a, b;
+    lee->Compute(model, i1, u, 0.0, &ws, &a);
+    law->Compute(model, i1, u, 0.0, &ws, &b);
+    EXPECT_EQ(b.diagnostics.b_indefinite, a.diagnostics.b_indefinite) << ToString(id);
+    if (id == IndexId::kV1) {
+      EXPECT_TRUE(a.diagnostics.b_indefinite) << "a case that matters";
+    }
+    if (id == IndexId::kV7) {
+      EXPECT_FALSE(a.diagnostics.b_indefinite) << "and one that does not";
+    }
+  }
+}
+
 TEST(SolverLaw, WarmStartsFromThePreviousStepProjectedOntoTheConstraint) {
   std::vector<VecN<4>> starts;
   std::vector<double> residuals;

@@ -194,6 +194,10 @@ TEST_P(ProblemIndexTest, AnalyticRatesAreTheLeeLaw) {
       ASSERT_TRUE(p.AnalyticRates(&rates));
       const VecN<4> ref = AnalyticLeeRates<4>(lo, model, gamma, c.u);
       EXPECT_LE(RelativeError(rates, ref), 1e-13) << Vec(rates) << " vs " << Vec(ref);
+      const Eigen::VectorXd eig =
+          Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd>(Eigen::MatrixXd(p.model_hessian()))
+              .eigenvalues();
+      EXPECT_EQ(p.model_hessian_indefinite(), eig.minCoeff() <= 0) << eig.transpose();
       EXPECT_LE(p.ConstraintResidual(rates), 1e-13);
       // Stationary on {F γ̇ = u}: the reduced gradient of the model vanishes there.
       double f = 0;

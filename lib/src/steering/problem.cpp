@@ -71,6 +71,7 @@ void SteeringProblem<N>::SetFromKinematics(const Kinematics<N>& kin, const Vec3&
   EvaluateIndexOnKinematics<N>(index_, index_options_, Order::kHessian, &ws_, &at_gamma_);
   B_ = W_;
   B_.noalias() += c_ * at_gamma_.hessian;
+  B_indefinite_ = Eigen::LLT<MatN<N>>(B_).info() != Eigen::Success;
 
   // F = X Σ Yᵀ: γ̇ₚ = Y Σ⁺ Xᵀ u, Z = the columns of Y beyond the third.
   Eigen::JacobiSVD<Mat3N<N>> svd(kin.F, Eigen::ComputeFullU | Eigen::ComputeFullV);

@@ -115,6 +115,7 @@ bool SolverLaw<N>::Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResu
   const IndexResult<N>& at = p.index_at_gamma();
   out->index_value = at.value;
   out->diagnostics.epsilon = at.epsilon;
+  out->diagnostics.b_indefinite = p.model_hessian_indefinite();  // as lee counts it
   out->diagnostics.solver_used = true;
   SolverSummary& s = out->diagnostics.solver;
   s = SolverSummary{};

@@ -57,9 +57,11 @@ struct IndexResult {
   double value = 0;
   VecN<N> gradient;  // ∂V/∂γ (limited if a threshold is set)
   MatN<N> hessian;   // ∂²V/∂γ∂γ (limited if a threshold is set)
-  Vec3 singular_values = Vec3::Zero();  // σ1 ≥ σ2 ≥ σ3 (filled for every index)
-  double det = 0;                       // det A
-  double condition_number = 0;          // σ1/σ3, +∞ at singularity
+  // σ1 ≥ σ2 ≥ σ3 and σ1/σ3 (+∞ at singularity): filled by the σ-based indices V1, V2, V4, V6;
+  // the others do not pay for an eigen-solve — call ComputeConditioning for them.
+  Vec3 singular_values = Vec3::Zero();
+  double det = 0;  // det A (every index)
+  double condition_number = 0;
   double limiter_quantity = 0;          // J of eq. (22)
   double epsilon = 1;                   // ε of eq. (22) that was applied (1 without limiter)
   bool singular = false;                // below floating-point resolution of a singularity

@@ -82,6 +82,9 @@ class SteeringProblem {
   const IndexResult<N>& index_at_gamma() const { return at_gamma_; }
   // B = W + cB̂ at γ: the Hessian of the `model` objective (eq. 9).
   const MatN<N>& model_hessian() const { return B_; }
+  // B is not positive definite (its Cholesky factorisation fails): eq. (7) is then not the
+  // minimiser of the model on all of ℝᴺ, as lee's diagnostics.b_indefinite reports.
+  bool model_hessian_indefinite() const { return B_indefinite_; }
 
   // γ̇ₚ = F⁺u, the minimum-norm rates (singular values ≤ 1e-9 σ1 dropped).
   const VecN<N>& minimum_norm_rates() const { return particular_; }
@@ -125,6 +128,7 @@ class SteeringProblem {
   IndexWorkspace<N> ws_;
   IndexResult<N> at_gamma_;
   MatN<N> B_;
+  bool B_indefinite_ = false;
   VecN<N> particular_;
   NullBasis<N> Z_;
   bool rank_deficient_ = true;
