@@ -198,12 +198,15 @@ TEST(FiniteDifference, CheckerDetectsAWrongHessianAndScalesItsStep) {
   // FiniteDifferenceOptions::step otherwise.
   const Eigen::VectorXd near = Deg({0, -85, 0, 95});  // I1, σ3 ≈ 0.036
   const DerivativeCheckReport rep_near = CheckIndexDerivatives(IndexId::kV1, {}, array, near);
-  EXPECT_LE(rep.step, 1e-5);
-  EXPECT_LT(rep_near.step, rep.step) << "step not scaled with sigma3";
+  EXPECT_LE(rep.base_step, 1e-5);
+  EXPECT_LT(rep_near.base_step, rep.base_step) << "step not scaled with sigma3";
   FiniteDifferenceOptions fixed;
   fixed.scale_step_with_sigma = false;
   fixed.step = 3e-6;
-  EXPECT_EQ(CheckIndexDerivatives(IndexId::kV1, {}, array, near, fixed).step, 3e-6);
+  const DerivativeCheckReport rep_fixed =
+      CheckIndexDerivatives(IndexId::kV1, {}, array, near, fixed);
+  EXPECT_EQ(rep_fixed.step, 3e-6);
+  EXPECT_EQ(rep_fixed.hessian_step, 3e-6);
   // The numeric gradient is what an independent central difference of the value gives.
   Eigen::VectorXd own(4);
   for (int i = 0; i < 4; ++i) {

@@ -443,7 +443,7 @@ TEST_P(NearSingularTest, LibraryCheckerPassesWithSigmaScaledStep) {
     ASSERT_LT(s3, 0.04) << "not near-singular: " << Vec(g);
     const DerivativeCheckReport rep = CheckIndexDerivatives(GetParam(), {}, Pyramid(), g);
     EXPECT_TRUE(rep.ok) << rep.message << ", sigma3 = " << s3;
-    EXPECT_LT(rep.step, 1e-5) << "the step must shrink with sigma3";
+    EXPECT_LT(rep.base_step, 1e-5) << "the step must shrink with sigma3";
     const DerivativeCheckReport paper =
         CheckIndexDerivatives(GetParam(), {HessianMode::kPaper, 0.0}, Pyramid(), g);
     EXPECT_LE(paper.gradient_error, 1e-6) << paper.message;

@@ -188,8 +188,7 @@ TEST(LgLaw, NullMotionFollowsDeterminantGradient) {
       grad[i] = (det(p) - det(m)) / 2e-6;
     }
     const Eigen::MatrixXd Fp = F.transpose() * (F * F.transpose()).inverse();
-    const Eigen::VectorXd ref =
-        Fp * u + 0.7 * (Eigen::MatrixXd::Identity(4, 4) - Fp * F) * grad;
+    const Eigen::VectorXd ref = Fp * u + 0.7 * (Eigen::MatrixXd::Identity(4, 4) - Fp * F) * grad;
     EXPECT_LE((r.rates - ref).norm(), 1e-7 * std::max(1.0, ref.norm())) << "gamma=" << Vec(g);
     EXPECT_LE((F * r.rates - u).norm(), 1e-10) << "gamma=" << Vec(g);
     EXPECT_FALSE(r.diagnostics.fallback);
@@ -206,7 +205,7 @@ TEST(RobustInverses, ReduceToPseudoInverseWithoutDampingAndMatchFormulas) {
     const double t = 0.37;
     const Eigen::MatrixXd F = FOf(a, g);
     const Eigen::Matrix3d A = F * F.transpose();
-    for (const std::string& law : {"sr", "gsr", "sda"}) {
+    for (const char* law : {"sr", "gsr", "sda"}) {
       LawOptions o;
       o.law = law;
       o.lambda0 = 0.0;
@@ -269,7 +268,9 @@ TEST(AllLaws, FiniteAtExactlySingularStates) {
             EXPECT_FALSE(std::isnan(r.index_value));
             EXPECT_FALSE(std::isnan(r.condition_number));
             EXPECT_TRUE(std::isinf(r.condition_number));
-            if (law == "sr" || law == "gsr" || law == "sda") EXPECT_FALSE(r.diagnostics.fallback);
+            if (law == "sr" || law == "gsr" || law == "sda") {
+              EXPECT_FALSE(r.diagnostics.fallback);
+            }
             if (law == "lee" && th > 0) {
               // ε = J/Th with J = det A or σ3, zero to rounding here. F B⁻¹ Fᵀ is singular at a
               // singular F for any B, so eq. (7) has no solution: the SVD fallback is expected.
@@ -303,7 +304,8 @@ TEST(LeeLaw, DetectsIndefiniteBAndFloorRemedy) {
     Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> es(B);
     const bool expect_indefinite = es.eigenvalues().minCoeff() <= 0;
     const auto r = Steer(o, a, g, u);
-    EXPECT_EQ(r.diagnostics.b_indefinite, expect_indefinite) << "min eig " << es.eigenvalues().minCoeff();
+    EXPECT_EQ(r.diagnostics.b_indefinite, expect_indefinite)
+        << "min eig " << es.eigenvalues().minCoeff();
     EXPECT_TRUE(r.rates.allFinite());
     if (!expect_indefinite) continue;
     ++indefinite;

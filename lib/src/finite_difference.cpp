@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 namespace cmglab {
@@ -46,10 +47,10 @@ DerivativeCheckReport CheckIndexDerivatives(IndexId id, const IndexOptions& opti
   double h = fd.step;
   if (fd.scale_step_with_sigma) {
     ComputeConditioning(&ws, &r);
-    // Truncation error grows like (h/σ3)², rounding like ε/(h σ3^k): a step ∝ √σ3 balances them.
-    h *= std::sqrt(std::clamp(r.singular_values[2], 1e-6, 1.0));
+    // σ-based derivatives of order k grow like 1/σ3ᵏ, so the step that balances truncation
+    // (h/σ3)² against rounding shrinks in proportion to σ3.
+    h *= std::clamp(r.singular_values[2], 1e-6, 1.0);
   }
-  rep.step = h;
   auto value = [&](const Eigen::VectorXd& x) {
     IndexResult<kDynamic> o;
     EvaluateIndex<kDynamic>(id, options, model, x, Order::kValue, &ws, &o);
@@ -60,18 +61,39 @@ DerivativeCheckReport CheckIndexDerivatives(IndexId id, const IndexOptions& opti
     EvaluateIndex<kDynamic>(id, options, model, x, Order::kGradient, &ws, &o);
     return o.gradient;
   };
-  rep.numeric_gradient = CentralGradient(value, gamma, h);
-  rep.numeric_hessian = CentralJacobian(gradient, gamma, h);
   const double gs = std::max(1.0, rep.gradient.cwiseAbs().maxCoeff());
   const double hs = std::max(1.0, rep.hessian.cwiseAbs().maxCoeff());
-  rep.gradient_error = (rep.gradient - rep.numeric_gradient).cwiseAbs().maxCoeff() / gs;
-  rep.hessian_error = (rep.hessian - rep.numeric_hessian).cwiseAbs().maxCoeff() / hs;
+  // Near a singularity the values themselves carry rounding of order ε·κ² (they come from the Gram
+  // matrix FFᵀ), so no single step is right everywhere. The checker tries a ladder of steps
+  // around h and keeps, separately for gradient and Hessian, the one that agrees best: a wrong
+  // derivative disagrees at every step, a right one agrees at the step that suits it.
+  rep.gradient_error = rep.hessian_error = std::numeric_limits<double>::infinity();
+  rep.base_step = h;
+  const int rungs = fd.scale_step_with_sigma ? std::max(0, fd.ladder_rungs) : 0;
+  for (int k = -rungs; k <= rungs; ++k) {
+    const double hk = h * std::pow(10.0, 0.5 * k);
+    const Eigen::VectorXd ng = CentralGradient(value, gamma, hk);
+    const Eigen::MatrixXd nh = CentralJacobian(gradient, gamma, hk);
+    const double ge = (rep.gradient - ng).cwiseAbs().maxCoeff() / gs;
+    const double he = (rep.hessian - nh).cwiseAbs().maxCoeff() / hs;
+    if (std::isfinite(ge) && !(ge >= rep.gradient_error)) {
+      rep.gradient_error = ge;
+      rep.numeric_gradient = ng;
+      rep.step = hk;
+    }
+    if (std::isfinite(he) && !(he >= rep.hessian_error)) {
+      rep.hessian_error = he;
+      rep.numeric_hessian = nh;
+      rep.hessian_step = hk;
+    }
+  }
   rep.ok = std::isfinite(rep.gradient_error) && std::isfinite(rep.hessian_error) &&
            rep.gradient_error <= fd.tolerance && rep.hessian_error <= fd.tolerance;
   std::ostringstream os;
-  os << ToString(id) << " (" << ToString(options.hessian) << ") at gamma = ["
-     << gamma.transpose() << "], h = " << h << ": gradient error " << rep.gradient_error
-     << ", Hessian error " << rep.hessian_error << (rep.ok ? " (ok)" : " (FAILED)");
+  os << ToString(id) << " (" << ToString(options.hessian) << ") at gamma = [" << gamma.transpose()
+     << "]: gradient error " << rep.gradient_error << " (h = " << rep.step << "), Hessian error "
+     << rep.hessian_error << " (h = " << rep.hessian_step << ")"
+     << (rep.ok ? " (ok)" : " (FAILED)");
   rep.message = os.str();
   return rep;
 }

@@ -6,10 +6,9 @@
 //   if (!rep.ok) std::cerr << rep.message;
 #pragma once
 
+#include <Eigen/Core>
 #include <functional>
 #include <string>
-
-#include <Eigen/Core>
 
 #include "cmglab/array.hpp"
 #include "cmglab/indices/index.hpp"
@@ -22,6 +21,10 @@ struct FiniteDifferenceOptions {
   // should shrink with σ3 (CheckIndexDerivatives does this when scale_step_with_sigma is set).
   double step = 1e-5;
   bool scale_step_with_sigma = true;
+  // With scale_step_with_sigma, CheckIndexDerivatives also tries the steps h·10^(k/2),
+  // |k| ≤ ladder_rungs, and keeps the best agreement (0: the single step h). Without it, exactly
+  // `step` is used.
+  int ladder_rungs = 3;
   // Pass when |analytic − numeric| ≤ tolerance · max(1, max|analytic|) entrywise.
   double tolerance = 1e-6;
 };
@@ -37,7 +40,9 @@ struct DerivativeCheckReport {
   bool ok = false;
   double gradient_error = 0;  // max entrywise error divided by max(1, max|analytic gradient|)
   double hessian_error = 0;   // the same for the Hessian (numeric: differences of the gradient)
-  double step = 0;            // the step that was used
+  double base_step = 0;       // h: `step`, scaled with σ3 when asked
+  double step = 0;            // the step of the best gradient agreement
+  double hessian_step = 0;    // the step of the best Hessian agreement
   Eigen::VectorXd gradient, numeric_gradient;
   Eigen::MatrixXd hessian, numeric_hessian;
   std::string message;  // human-readable summary
