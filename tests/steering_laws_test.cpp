@@ -205,7 +205,7 @@ TEST(RobustInverses, ReduceToPseudoInverseWithoutDampingAndMatchFormulas) {
     const double t = 0.37;
     const Eigen::MatrixXd F = FOf(a, g);
     const Eigen::Matrix3d A = F * F.transpose();
-    for (const char* law : {"sr", "gsr", "sda"}) {
+    for (const std::string law : {"sr", "gsr", "sda"}) {
       LawOptions o;
       o.law = law;
       o.lambda0 = 0.0;
