@@ -1,6 +1,7 @@
 // Per-step time of every steering law on the 4-CMG pyramid (fixed-size path), side by side,
 // and the whole default torque-generation experiment (compute only: no CSV, no plots).
-//   build/benchmarks/steering_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+//   build/benchmarks/steering_benchmark --benchmark_repetitions=5
+//   --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -60,32 +61,72 @@ BENCHMARK_CAPTURE(BM_LawStep, sr, Law("sr"))->ArgName("diagnostics")->Arg(0)->Ar
 BENCHMARK_CAPTURE(BM_LawStep, gsr, Law("gsr"))->ArgName("diagnostics")->Arg(0)->Arg(1);
 BENCHMARK_CAPTURE(BM_LawStep, sda, Law("sda"))->ArgName("diagnostics")->Arg(0)->Arg(1);
 BENCHMARK_CAPTURE(BM_LawStep, lg, Law("lg"))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V1_paper, Law("lee", IndexId::kV1))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V1_exact, Law("lee", IndexId::kV1, HessianMode::kExact))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V2_paper, Law("lee", IndexId::kV2))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V2_exact, Law("lee", IndexId::kV2, HessianMode::kExact))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V3, Law("lee", IndexId::kV3))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V3_th0.1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V4_exact, Law("lee", IndexId::kV4, HessianMode::kExact))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V5, Law("lee", IndexId::kV5))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V6_exact, Law("lee", IndexId::kV6, HessianMode::kExact))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V7, Law("lee", IndexId::kV7))->ArgName("diagnostics")->Arg(0)->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V1_paper, Law("lee", IndexId::kV1))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V1_exact, Law("lee", IndexId::kV1, HessianMode::kExact))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V2_paper, Law("lee", IndexId::kV2))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V2_exact, Law("lee", IndexId::kV2, HessianMode::kExact))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V3, Law("lee", IndexId::kV3))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V3_th0 .1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V4_exact, Law("lee", IndexId::kV4, HessianMode::kExact))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V5, Law("lee", IndexId::kV5))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V6_exact, Law("lee", IndexId::kV6, HessianMode::kExact))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
+BENCHMARK_CAPTURE(BM_LawStep, lee_V7, Law("lee", IndexId::kV7))
+    ->ArgName("diagnostics")
+    ->Arg(0)
+    ->Arg(1);
 
 // The default §4.2 experiment's analytic cases, 40 s at Δt = 0.001 each, compute only.
 void BM_TorqueGenerationExperiment(benchmark::State& state) {
-  const std::vector<LawOptions> cases = {
-      Law("pinv"), Law("lee", IndexId::kV1), Law("lee", IndexId::kV2), Law("lee", IndexId::kV3),
-      Law("lee", IndexId::kV2, HessianMode::kPaper, 0.1),
-      Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1), Law("lee", IndexId::kV4),
-      Law("lee", IndexId::kV5), Law("lee", IndexId::kV6), Law("lee", IndexId::kV7),
-      Law("lee", IndexId::kV1, HessianMode::kExact), Law("lee", IndexId::kV2, HessianMode::kExact),
-      Law("lee", IndexId::kV4, HessianMode::kExact), Law("lee", IndexId::kV6, HessianMode::kExact),
-      [] {
-        LawOptions o = Law("lee", IndexId::kV3);
-        o.b_eigenvalue_floor = true;
-        return o;
-      }(),
-      Law("sr"), Law("gsr"), Law("sda"), Law("lg")};
+  const std::vector<LawOptions> cases = {Law("pinv"),
+                                         Law("lee", IndexId::kV1),
+                                         Law("lee", IndexId::kV2),
+                                         Law("lee", IndexId::kV3),
+                                         Law("lee", IndexId::kV2, HessianMode::kPaper, 0.1),
+                                         Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1),
+                                         Law("lee", IndexId::kV4),
+                                         Law("lee", IndexId::kV5),
+                                         Law("lee", IndexId::kV6),
+                                         Law("lee", IndexId::kV7),
+                                         Law("lee", IndexId::kV1, HessianMode::kExact),
+                                         Law("lee", IndexId::kV2, HessianMode::kExact),
+                                         Law("lee", IndexId::kV4, HessianMode::kExact),
+                                         Law("lee", IndexId::kV6, HessianMode::kExact),
+                                         [] {
+                                           LawOptions o = Law("lee", IndexId::kV3);
+                                           o.b_eigenvalue_floor = true;
+                                           return o;
+                                         }(),
+                                         Law("sr"),
+                                         Law("gsr"),
+                                         Law("sda"),
+                                         Law("lg")};
   const ArrayModel<4> model(MakePyramid(4, kDefaultSkew));
   TorqueRunOptions ro;
   ro.record = false;

@@ -23,7 +23,8 @@ CliRun Cmglab(const std::string& args) {
   static int counter = 0;
   TempDir tmp("cli" + std::to_string(counter++));
   const auto o = tmp.path() / "stdout", e = tmp.path() / "stderr";
-  const std::string cmd = std::string(CMGLAB_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string();
+  const std::string cmd =
+      std::string(CMGLAB_BINARY) + " " + args + " >" + o.string() + " 2>" + e.string();
   const int rc = std::system(cmd.c_str());
   return {WIFEXITED(rc) ? WEXITSTATUS(rc) : -1, ReadFile(o), ReadFile(e)};
 }
@@ -90,24 +91,32 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"few_angles", "eval --index V3 --gamma-deg 1,2,3", "expected 4 angles, got 3"},
         BadArgs{"many_angles", "eval --index V3 --gamma 1,2,3,4,5", "expected 4 angles, got 5"},
         BadArgs{"unknown_index", "eval --index V8 --gamma-deg 1,2,3,4", "unknown index 'V8'"},
-        BadArgs{"unknown_array", "eval --index V1 --array cube --gamma-deg 1,2,3,4", "unknown array 'cube'"},
-        BadArgs{"not_number", "eval --index V1 --gamma-deg 1,2,abc,4", "'abc' is not a finite number"},
+        BadArgs{"unknown_array", "eval --index V1 --array cube --gamma-deg 1,2,3,4",
+                "unknown array 'cube'"},
+        BadArgs{"not_number", "eval --index V1 --gamma-deg 1,2,abc,4",
+                "'abc' is not a finite number"},
         BadArgs{"nan", "eval --index V1 --gamma-deg 1,2,nan,4", "'nan' is not a finite number"},
         BadArgs{"beta", "eval --index V1 --gamma-deg 1,2,3,4 --beta-deg 0", "skew angle"},
-        BadArgs{"both_angles", "eval --index V1 --gamma 1,2,3,4 --gamma-deg 1,2,3,4", "exactly one"},
-        BadArgs{"mode", "eval --index V1 --gamma-deg 1,2,3,4 --hessian approx", "unknown Hessian mode"},
+        BadArgs{"both_angles", "eval --index V1 --gamma 1,2,3,4 --gamma-deg 1,2,3,4",
+                "exactly one"},
+        BadArgs{"mode", "eval --index V1 --gamma-deg 1,2,3,4 --hessian approx",
+                "unknown Hessian mode"},
         BadArgs{"no_index", "eval --gamma-deg 1,2,3,4", "--index"},
-        BadArgs{"unknown_law", "steer --law magic --gamma-deg 1,2,3,4 --torque 1,0,0", "unknown steering law 'magic'"},
-        BadArgs{"torque_size", "steer --law pinv --gamma-deg 1,2,3,4 --torque 1,0", "expected 3 components"},
+        BadArgs{"unknown_law", "steer --law magic --gamma-deg 1,2,3,4 --torque 1,0,0",
+                "unknown steering law 'magic'"},
+        BadArgs{"torque_size", "steer --law pinv --gamma-deg 1,2,3,4 --torque 1,0",
+                "expected 3 components"},
         BadArgs{"no_torque", "steer --law pinv --gamma-deg 1,2,3,4", "--torque"},
         BadArgs{"bad_c", "steer --law lee --gamma-deg 1,2,3,4 --torque 1,0,0 --c -1", "c must be"},
-        BadArgs{"backend", "steer --law lee --gamma-deg 1,2,3,4 --torque 1,0,0 --backend quantum", "not compiled in"},
+        BadArgs{"backend", "steer --law lee --gamma-deg 1,2,3,4 --torque 1,0,0 --backend quantum",
+                "not compiled in"},
         BadArgs{"subcommand", "frobnicate", "frobnicate"},
         BadArgs{"missing_file", "run /nonexistent.toml --out /tmp/cmglab-never", "cannot open"}),
     [](const auto& p) { return p.param.name; });
 
 TEST(CliSteer, PrintsRatesTorqueAndDiagnostics) {
-  const CliRun r = Cmglab("steer --law lee --index V3 --gamma-deg 10,55,45,-10 --torque 0.3,-0.2,0.5");
+  const CliRun r =
+      Cmglab("steer --law lee --index V3 --gamma-deg 10,55,45,-10 --torque 0.3,-0.2,0.5");
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["law"], "lee");

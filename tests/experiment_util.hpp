@@ -56,7 +56,8 @@ struct Csv {
     for (size_t i = 0; i < rows.size(); ++i) v.push_back(Num(i, col));
     return v;
   }
-  const std::map<std::string, std::string>& Find(const std::string& col, const std::string& value) const {
+  const std::map<std::string, std::string>& Find(const std::string& col,
+                                                 const std::string& value) const {
     for (const auto& r : rows)
       if (r.at(col) == value) return r;
     throw std::runtime_error("no row with " + col + " = " + value);

@@ -83,7 +83,8 @@ TEST_F(IndexComparisonClaims, V3BelowV2EverywhereIncludingPeaks) {
   EXPECT_EQ(above_at_peaks, 0);
   // The mechanism: σ1σ2 > 1 everywhere.
   const auto s1 = series_->Column("sigma1"), s2 = series_->Column("sigma2");
-  for (size_t i = 0; i < s1.size(); ++i) ASSERT_GT(s1[i] * s2[i], 1.0) << "t = " << series_->Num(i, "t");
+  for (size_t i = 0; i < s1.size(); ++i)
+    ASSERT_GT(s1[i] * s2[i], 1.0) << "t = " << series_->Num(i, "t");
 }
 
 // "The finite indices move almost alike": V4 and V5 correlate strongly.
@@ -107,7 +108,8 @@ std::string AnalyticCasesOnly(const std::string& toml) {
   while ((p = toml.find('"', p)) != std::string::npos && p < end) {
     const size_t q = toml.find('"', p + 1);
     const std::string name = toml.substr(p + 1, q - p - 1);
-    const bool backend = name.ends_with("-ceres") || name.ends_with("-ipopt") || name.ends_with("-nlopt");
+    const bool backend =
+        name.ends_with("-ceres") || name.ends_with("-ipopt") || name.ends_with("-nlopt");
     if (!backend) list += "\"" + name + "\", ";
     p = q + 1;
   }

@@ -1,12 +1,11 @@
 // Helpers shared by the cmglab subcommands: argument parsing with one-line errors, JSON numbers.
 #pragma once
 
+#include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
-#include <nlohmann/json.hpp>
 
 namespace cmglab::cli {
 

@@ -2,9 +2,8 @@
 // to run when it was chosen (exit status: 0 ok, 1 a run failed, 2 bad input).
 #pragma once
 
-#include <functional>
-
 #include <CLI/CLI.hpp>
+#include <functional>
 
 namespace cmglab::cli {
 

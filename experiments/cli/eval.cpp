@@ -18,12 +18,14 @@ struct EvalArgs {
 
 Action AddEval(CLI::App& app) {
   auto args = std::make_shared<EvalArgs>();
-  CLI::App* cmd = app.add_subcommand("eval", "Evaluate a singularity index, its gradient and Hessian");
+  CLI::App* cmd =
+      app.add_subcommand("eval", "Evaluate a singularity index, its gradient and Hessian");
   cmd->add_option("--index", args->index, "V1..V7 (either case) or an alias")->required();
   cmd->add_option("--gamma", args->gamma, "gimbal angles in radians, comma-separated");
   cmd->add_option("--gamma-deg", args->gamma_deg, "gimbal angles in degrees, comma-separated");
   cmd->add_option("--beta-deg", args->beta_deg, "skew angle in degrees (default acos(1/sqrt 3))");
-  cmd->add_option("--array", args->array, "array preset: pyramid4, pyramid6, pyramid<N>, roof4, ...");
+  cmd->add_option("--array", args->array,
+                  "array preset: pyramid4, pyramid6, pyramid<N>, roof4, ...");
   cmd->add_option("--hessian", args->hessian, "exact | paper");
   cmd->add_option("--th", args->th, "limiter threshold Th of eq. (22) (default off)");
   return [cmd, args]() -> int {
@@ -31,7 +33,8 @@ Action AddEval(CLI::App& app) {
     const IndexId id = IndexIdFromString(args->index);
     const HessianMode mode = HessianModeFromString(args->hessian);
     double beta = kDefaultSkew;
-    if (!args->beta_deg.empty()) beta = ParseNumber("--beta-deg", args->beta_deg) * std::numbers::pi / 180;
+    if (!args->beta_deg.empty())
+      beta = ParseNumber("--beta-deg", args->beta_deg) * std::numbers::pi / 180;
     const Array array = MakeArray(args->array, beta);
     const Eigen::VectorXd gamma = ReadAngles(args->gamma, args->gamma_deg, array.size());
     IndexOptions options{mode, 0.0};

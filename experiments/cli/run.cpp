@@ -1,10 +1,10 @@
 // cmglab run FILE --out DIR [--quick] [--no-plots]
 // cmglab reproduce --out DIR [--quick] [--no-plots]  — every experiments/*.toml
+#include <unistd.h>
+
 #include <algorithm>
 #include <filesystem>
 #include <iostream>
-
-#include <unistd.h>
 
 #include "../runner/benchmark_pass.hpp"
 #include "../runner/evaluation.hpp"
@@ -23,7 +23,8 @@ struct RunArgs {
 
 void PrintReport(const ExperimentReport& rep) {
   std::cerr << "cmglab: " << rep.kind << ": wrote " << rep.dir.string() << std::endl;
-  for (const auto& n : rep.notes) std::cerr << "cmglab: " << rep.kind << ": note: " << n << std::endl;
+  for (const auto& n : rep.notes)
+    std::cerr << "cmglab: " << rep.kind << ": note: " << n << std::endl;
 }
 }  // namespace
 
@@ -71,7 +72,8 @@ class Progress {
 Action AddReproduce(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand(
-      "reproduce", "Run every experiment under experiments/, a benchmark pass, and write EVALUATION.md");
+      "reproduce",
+      "Run every experiment under experiments/, a benchmark pass, and write EVALUATION.md");
   cmd->add_option("--out", a->out, "output directory, e.g. results")->required();
   cmd->add_flag("--quick", a->quick, "reduced horizons and benchmark times (smoke test)");
   cmd->add_flag("--no-plots", a->no_plots, "skip the figures");

@@ -26,7 +26,8 @@ Action AddSteer(CLI::App& app) {
   cmd->add_option("--index", a->index, "index of lee (V1..V7); default V3");
   cmd->add_option("--gamma", a->gamma, "gimbal angles in radians, comma-separated");
   cmd->add_option("--gamma-deg", a->gamma_deg, "gimbal angles in degrees, comma-separated");
-  cmd->add_option("--torque", a->torque, "commanded torque u1,u2,u3 (normalised by I_wh Omega)")->required();
+  cmd->add_option("--torque", a->torque, "commanded torque u1,u2,u3 (normalised by I_wh Omega)")
+      ->required();
   cmd->add_option("--beta-deg", a->beta_deg, "skew angle in degrees");
   cmd->add_option("--array", a->array, "array preset");
   cmd->add_option("--c", a->c, "c of eq. (8) (default 0.001)");
@@ -62,11 +63,13 @@ Action AddSteer(CLI::App& app) {
     }
     const double t = a->time.empty() ? 0.0 : ParseNumber("--time", a->time);
     double beta = kDefaultSkew;
-    if (!a->beta_deg.empty()) beta = ParseNumber("--beta-deg", a->beta_deg) * std::numbers::pi / 180;
+    if (!a->beta_deg.empty())
+      beta = ParseNumber("--beta-deg", a->beta_deg) * std::numbers::pi / 180;
     const Array array = MakeArray(a->array, beta);
     const Eigen::VectorXd gamma = ReadAngles(a->gamma, a->gamma_deg, array.size());
     const auto uv = ParseList("--torque", a->torque);
-    if (uv.size() != 3) throw UsageError("--torque: expected 3 components, got " + std::to_string(uv.size()));
+    if (uv.size() != 3)
+      throw UsageError("--torque: expected 3 components, got " + std::to_string(uv.size()));
     const Vec3 u(uv[0], uv[1], uv[2]);
     const ArrayModel<kDynamic> model(array);
     const auto law = MakeSteeringLaw<kDynamic>(o);

@@ -78,14 +78,19 @@ BenchmarkPass RunBenchmarkPass(bool quick) {
   for (const IndexInfo& info : AllIndices()) {
     for (HessianMode mode : {HessianMode::kExact, HessianMode::kPaper}) {
       for (Order order : {Order::kValue, Order::kGradient, Order::kHessian}) {
-        const char* what = order == Order::kValue ? "value" : order == Order::kGradient ? "gradient" : "hessian";
-        const std::string name = std::string("index/") + info.name + "/" + ToString(mode) + "/" + what;
-        benchmark::RegisterBenchmark(name.c_str(), [inputs, id = info.id, mode, order](benchmark::State& st) {
+        const char* what = order == Order::kValue      ? "value"
+                           : order == Order::kGradient ? "gradient"
+                                                       : "hessian";
+        const std::string name =
+            std::string("index/") + info.name + "/" + ToString(mode) + "/" + what;
+        benchmark::RegisterBenchmark(name.c_str(), [inputs, id = info.id, mode,
+                                                    order](benchmark::State& st) {
           IndexWorkspace<4> ws;
           IndexResult<4> r;
           size_t i = 0;
           for (auto _ : st) {
-            EvaluateIndex<4>(id, {mode, 0.0}, inputs->model, inputs->gammas[i++ & 63], order, &ws, &r);
+            EvaluateIndex<4>(id, {mode, 0.0}, inputs->model, inputs->gammas[i++ & 63], order, &ws,
+                             &r);
             benchmark::DoNotOptimize(r.value);
           }
         })->MinTime(min_time);

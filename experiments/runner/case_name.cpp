@@ -14,8 +14,8 @@ double ParsePositive(const std::string& name, const std::string& token, const st
   double v = 0;
   auto [p, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
   if (ec != std::errc() || p != s.data() + s.size() || !(v > 0))
-    throw std::invalid_argument("case '" + name + "': '" + token + "' needs a positive number after '" +
-                                prefix + "'");
+    throw std::invalid_argument("case '" + name + "': '" + token +
+                                "' needs a positive number after '" + prefix + "'");
   return v;
 }
 }  // namespace
@@ -46,8 +46,9 @@ LawOptions ParseCaseName(const std::string& name, const LawOptions& defaults) {
       // A solver back-end name (analytic, ceres, ipopt, nlopt); MakeSteeringLaw checks it exists.
       const bool known_backend = t == "analytic" || t == "ceres" || t == "ipopt" || t == "nlopt";
       if (!known_backend)
-        throw std::invalid_argument("case '" + name + "': unknown token '" + t +
-                                    "' (rule: law[-index][-exact][-th<Th>][-floor][-rl<rate>][-<backend>])");
+        throw std::invalid_argument(
+            "case '" + name + "': unknown token '" + t +
+            "' (rule: law[-index][-exact][-th<Th>][-floor][-rl<rate>][-<backend>])");
       o.backend = t;
     }
   }

@@ -1,10 +1,10 @@
 #include "config.hpp"
 
+#include <toml++/toml.h>
+
 #include <cmath>
 #include <fstream>
 #include <sstream>
-
-#include <toml++/toml.h>
 
 namespace cmglab {
 
@@ -55,15 +55,18 @@ double ConfigTable::Number(const std::string& key, std::optional<double> def, Ra
     if (!def) Fail(key, "missing (a number is required)");
     return *def;
   }
-  if (auto d = n->value_exact<double>()) v = *d;
-  else if (auto i = n->value_exact<int64_t>()) v = static_cast<double>(*i);
-  else Fail(key, "must be a number");
+  if (auto d = n->value_exact<double>())
+    v = *d;
+  else if (auto i = n->value_exact<int64_t>())
+    v = static_cast<double>(*i);
+  else
+    Fail(key, "must be a number");
   if (!std::isfinite(v)) Fail(key, "must be finite (got " + Num(v) + ")");
   const bool lo_ok = r.lo_open ? v > r.lo : v >= r.lo;
   const bool hi_ok = r.hi_open ? v < r.hi : v <= r.hi;
   if (!lo_ok || !hi_ok) {
-    std::string range = std::string(r.lo_open ? "(" : "[") + Num(r.lo) + ", " + Num(r.hi) +
-                        (r.hi_open ? ")" : "]");
+    std::string range =
+        std::string(r.lo_open ? "(" : "[") + Num(r.lo) + ", " + Num(r.hi) + (r.hi_open ? ")" : "]");
     if (r.hi >= 1e308) range = std::string(r.lo_open ? "> " : ">= ") + Num(r.lo);
     Fail(key, "must be " + range + " (got " + Num(v) + ")");
   }
@@ -119,14 +122,18 @@ std::vector<double> ConfigTable::Numbers(const std::string& key,
   if (!a) Fail(key, "must be an array of numbers");
   std::vector<double> v;
   for (const auto& e : *a) {
-    if (auto d = e.value_exact<double>()) v.push_back(*d);
-    else if (auto i = e.value_exact<int64_t>()) v.push_back(static_cast<double>(*i));
-    else Fail(key, "element " + std::to_string(v.size() + 1) + " is not a number");
-    if (!std::isfinite(v.back())) Fail(key, "element " + std::to_string(v.size()) + " is not finite");
+    if (auto d = e.value_exact<double>())
+      v.push_back(*d);
+    else if (auto i = e.value_exact<int64_t>())
+      v.push_back(static_cast<double>(*i));
+    else
+      Fail(key, "element " + std::to_string(v.size() + 1) + " is not a number");
+    if (!std::isfinite(v.back()))
+      Fail(key, "element " + std::to_string(v.size()) + " is not finite");
   }
   if (expected_size >= 0 && static_cast<int>(v.size()) != expected_size)
-    Fail(key, "expected " + std::to_string(expected_size) + " numbers, got " +
-                  std::to_string(v.size()));
+    Fail(key,
+         "expected " + std::to_string(expected_size) + " numbers, got " + std::to_string(v.size()));
   return v;
 }
 
@@ -193,7 +200,8 @@ struct Unused {
 void FindUnused(const toml::table& t, const std::string& path,
                 const std::set<const toml::node*>& used, std::vector<Unused>* out) {
   for (const auto& [k, v] : t) {
-    const std::string full = path.empty() ? std::string(k.str()) : path + "." + std::string(k.str());
+    const std::string full =
+        path.empty() ? std::string(k.str()) : path + "." + std::string(k.str());
     if (!used.count(&v)) {
       out->push_back({k.source().begin, full});
       continue;
@@ -210,7 +218,8 @@ void Config::Finish() const {
   // Report the first one in file order (tables iterate in key order).
   auto first = unused.front();
   for (const auto& u : unused) {
-    if (u.pos.line < first.pos.line || (u.pos.line == first.pos.line && u.pos.column < first.pos.column))
+    if (u.pos.line < first.pos.line ||
+        (u.pos.line == first.pos.line && u.pos.column < first.pos.column))
       first = u;
   }
   throw ConfigError(shared_->file + ":" + std::to_string(first.pos.line) + ":" +

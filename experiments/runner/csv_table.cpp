@@ -23,7 +23,8 @@ int CsvTable::Column(const std::string& name) const {
   return -1;
 }
 
-const std::vector<std::string>* CsvTable::Find(const std::map<std::string, std::string>& key) const {
+const std::vector<std::string>* CsvTable::Find(
+    const std::map<std::string, std::string>& key) const {
   for (const auto& r : rows) {
     bool match = true;
     for (const auto& [col, value] : key) {

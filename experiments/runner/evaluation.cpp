@@ -67,7 +67,9 @@ void Push(Table* t, const std::vector<std::pair<std::string, std::optional<doubl
   t->values.push_back(vals);
 }
 
-std::optional<double> Positive(double ns) { return ns >= 0 ? std::optional<double>(ns) : std::nullopt; }
+std::optional<double> Positive(double ns) {
+  return ns >= 0 ? std::optional<double>(ns) : std::nullopt;
+}
 
 struct Best {
   std::string who;
@@ -77,9 +79,9 @@ struct Best {
     const double x = larger_is_better ? -*v : *v;
     if (x < value) value = x, who = w;
   }
-  std::string Say(bool larger_is_better = false) const {
+  std::string Say(bool larger_is_better = false, const std::string& unit = "") const {
     if (who.empty()) return "n/a";
-    return who + " (" + Cell(larger_is_better ? -value : value) + ")";
+    return who + " (" + Cell(larger_is_better ? -value : value) + unit + ")";
   }
 };
 
@@ -111,7 +113,8 @@ int CountFunctionLines(const std::filesystem::path& file, const std::string& sig
   int depth = 0, n = 0;
   while (std::getline(in, line)) {
     if (!started) {
-      if (line.find(signature) == std::string::npos || line.find(';') != std::string::npos) continue;
+      if (line.find(signature) == std::string::npos || line.find(';') != std::string::npos)
+        continue;
       started = true;
     }
     n += IsCode(line, &block);
@@ -128,9 +131,12 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
   const CsvTable mc = ReadCsvTable(dir / "monte_carlo" / "summary.csv");
   const auto src = SourceDir() / "lib" / "src" / "indices";
   const int sigma_shared = CountFunctionLines(src / "intermediates.cpp", "void ComputeSigmaData(");
-  const int det_shared = CountFunctionLines(src / "intermediates.cpp", "void ComputeDeterminantData(");
+  const int det_shared =
+      CountFunctionLines(src / "intermediates.cpp", "void ComputeDeterminantData(");
 
-  auto tg_num = [&](const std::string& c, const std::string& col) { return tg.Number({{"case", c}}, col); };
+  auto tg_num = [&](const std::string& c, const std::string& col) {
+    return tg.Number({{"case", c}}, col);
+  };
   auto sc_num = [&](const std::string& init, const std::string& c, const std::string& col) {
     return sc.Number({{"initial", init}, {"case", c}}, col);
   };
@@ -139,9 +145,8 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
   Table t1{"indices",
            {"index", "mode", "value ns", "value+grad ns", "value+grad+Hessian ns", "LOC own",
             "LOC shared", "Pearson with cond (4.1)", "Spearman with cond (4.1)",
-            "max torque err (4.2)", "RMS torque err (4.2)", "max cond (4.2)",
-            "peak rate I1 (4.3)", "peak cond I1", "mean cond I1", "peak rate I2", "peak cond I2",
-            "mean cond I2"},
+            "max torque err (4.2)", "RMS torque err (4.2)", "max cond (4.2)", "peak rate I1 (4.3)",
+            "peak cond I1", "mean cond I1", "peak rate I2", "peak cond I2", "mean cond I2"},
            {},
            {}};
   Best best_err, best_cond, best_hess, best_corr, best_i1_rate, best_i1_cond, best_i2_cond;
@@ -150,9 +155,11 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
     int own = 0;
     for (const auto& e : std::filesystem::directory_iterator(src)) {
       const std::string f = e.path().filename().string();
-      if (f.rfind("v" + std::string(info.name).substr(1) + "_", 0) == 0) own = CountCodeLines(e.path()), own_file = f;
+      if (f.rfind("v" + std::string(info.name).substr(1) + "_", 0) == 0)
+        own = CountCodeLines(e.path()), own_file = f;
     }
-    const int shared = info.family == IndexFamily::kSingularValue ? sigma_shared + det_shared : det_shared;
+    const int shared =
+        info.family == IndexFamily::kSingularValue ? sigma_shared + det_shared : det_shared;
     for (HessianMode mode : {HessianMode::kPaper, HessianMode::kExact}) {
       if (!info.modes_differ && mode == HessianMode::kExact) continue;  // identical to paper
       const std::string m = ToString(mode);
@@ -168,7 +175,7 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
       const auto i1_rate = sc_num("I1", lee_case, "max_rate_norm");
       const auto i1_cond = sc_num("I1", lee_case, "max_condition_number");
       const auto i2_cond = sc_num("I2", lee_case, "max_condition_number");
-      const std::string who = std::string(info.name) + " (" + m + ")";
+      const std::string who = std::string(info.name) + " (" + label + ")";
       best_err.Offer(who, err);
       best_cond.Offer(who, cond);
       best_hess.Offer(who, hess);
@@ -200,8 +207,9 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
 
   // 2. Formulations of the steering law.
   Table t2{"formulations",
-           {"formulation", "index", "step ns", "fallback steps (4.2)", "max rate deviation from eq. 7 (4.2)",
-            "max torque err (4.2)", "max cond (4.2)", "mean solve us (4.2)"},
+           {"formulation", "index", "step ns", "fallback steps (4.2)",
+            "max rate deviation from eq. 7 (4.2)", "max torque err (4.2)", "max cond (4.2)",
+            "mean solve us (4.2)"},
            {},
            {}};
   for (const auto& b : SteeringBackendNames()) {
@@ -251,15 +259,16 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
     << best_err.Say() << "; lowest peak condition number " << best_cond.Say() << ".\n"
     << "- Limiter (eq. 22, Th = 0.1): V2 " << Cell(tg_num("lee-V2", "max_torque_error")) << " -> "
     << Cell(tg_num("lee-V2-th0.1", "max_torque_error")) << ", V3 "
-    << Cell(tg_num("lee-V3", "max_torque_error")) << " -> " << Cell(tg_num("lee-V3-th0.1", "max_torque_error"))
-    << " maximum torque error.\n"
+    << Cell(tg_num("lee-V3", "max_torque_error")) << " -> "
+    << Cell(tg_num("lee-V3-th0.1", "max_torque_error")) << " maximum torque error.\n"
     << "- Closest to the condition number over 4.1 (Spearman): " << best_corr.Say(true) << ".\n"
-    << "- Cheapest value + gradient + Hessian: " << best_hess.Say() << " ns.\n"
+    << "- Cheapest value + gradient + Hessian: " << best_hess.Say(false, " ns") << ".\n"
     << "- Spacecraft control (4.3) from I1: lowest peak gimbal-rate norm " << best_i1_rate.Say()
-    << ", lowest peak condition number " << best_i1_cond.Say() << "; from I2 lowest peak condition number "
-    << best_i2_cond.Say() << ".\n"
+    << ", lowest peak condition number " << best_i1_cond.Say()
+    << "; from I2 lowest peak condition number " << best_i2_cond.Say() << ".\n"
     << "- Baselines: lowest maximum torque error in 4.2 " << base_err.Say() << ".\n"
-    << "- The paper concludes that V3 is the most suitable index; compare its rows above: max torque error "
+    << "- The paper concludes that V3 is the most suitable index; compare its rows above: max "
+       "torque error "
     << Cell(tg_num("lee-V3", "max_torque_error")) << " unlimited and "
     << Cell(tg_num("lee-V3-th0.1", "max_torque_error")) << " limited, against V1's "
     << Cell(tg_num("lee-V1", "max_torque_error")) << ".\n";
@@ -279,7 +288,11 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
      << f.str() << "\n";
   CsvWriter csv({"table", "row", "column", "value"});
   for (const Table* t : {&t1, &t2, &t3}) {
-    md << "## " << (t == &t1 ? "1. Indices" : t == &t2 ? "2. Formulations" : "3. Baselines") << "\n\n"
+    md << "## "
+       << (t == &t1   ? "1. Indices"
+           : t == &t2 ? "2. Formulations"
+                      : "3. Baselines")
+       << "\n\n"
        << MarkdownTable(t->header, t->rows) << "\n";
     AddCsv(*t, &csv);
   }

@@ -49,7 +49,8 @@ ExperimentReport RunExperimentFile(const std::string& file, const ExperimentCont
 
 Array ReadArray(const ConfigTable& t) {
   const std::string name = t.String("name", "pyramid4");
-  const double beta_deg = t.Number("beta_deg", kDefaultSkew * 180 / std::numbers::pi, Range::Open(0, 90));
+  const double beta_deg =
+      t.Number("beta_deg", kDefaultSkew * 180 / std::numbers::pi, Range::Open(0, 90));
   try {
     return MakeArray(name, beta_deg * std::numbers::pi / 180);
   } catch (const std::invalid_argument& e) {
@@ -74,7 +75,9 @@ LawOptions ReadLawDefaults(const ConfigTable& t) {
   o.mu = t.Number("mu", o.mu, Range::Any());
   o.dither_amplitude = t.Number("dither_amplitude", o.dither_amplitude, Range::NonNegative());
   o.dither_frequency = t.Number("dither_frequency", o.dither_frequency, Range::Any());
-  const auto ph = t.Numbers("dither_phase", std::vector<double>{o.dither_phase[0], o.dither_phase[1], o.dither_phase[2]}, 3);
+  const auto ph =
+      t.Numbers("dither_phase",
+                std::vector<double>{o.dither_phase[0], o.dither_phase[1], o.dither_phase[2]}, 3);
   o.dither_phase = Eigen::Vector3d(ph[0], ph[1], ph[2]);
   o.lg_gain = t.Number("lg_gain", o.lg_gain, Range::Any());
   o.rate_limit = t.Number("rate_limit", o.rate_limit, Range::NonNegative());

@@ -18,8 +18,8 @@ namespace cmglab {
 
 struct ExperimentContext {
   std::filesystem::path out_dir;
-  bool quick = false;     // reduced horizon for smoke tests
-  bool plots = true;      // run the plotting scripts
+  bool quick = false;           // reduced horizon for smoke tests
+  bool plots = true;            // run the plotting scripts
   std::ostream* log = nullptr;  // progress lines (stderr in the CLI)
 };
 

@@ -91,7 +91,8 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
   const auto v1_peaks = stats::LocalMaxima(v1);
   const long window = std::lround(s.peak_window / s.dt);
   CsvWriter summary({"index", "description", "min", "max", "pearson_V1", "spearman_V1",
-                     "pearson_lnV1", "spearman_lnV1", "V1_peaks", "shared_peaks", "infinite_points"});
+                     "pearson_lnV1", "spearman_lnV1", "V1_peaks", "shared_peaks",
+                     "infinite_points"});
   std::vector<std::vector<std::string>> md;
   std::vector<double> a, b;
   for (size_t j = 0; j < ni; ++j) {
@@ -99,7 +100,10 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
     long infinite = 0;
     double mn = INFINITY, mx = -INFINITY;
     for (double x : v) {
-      if (!std::isfinite(x)) { ++infinite; continue; }
+      if (!std::isfinite(x)) {
+        ++infinite;
+        continue;
+      }
       mn = std::min(mn, x), mx = std::max(mx, x);
     }
     FinitePairs(v, v1, &a, &b);
@@ -116,10 +120,16 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
         }
       }
     }
-    std::vector<std::string> cells = {AllIndices()[j].name, AllIndices()[j].description,
-                                      FormatNumber(mn), FormatNumber(mx), FormatNumber(p1),
-                                      FormatNumber(s1), FormatNumber(pl), FormatNumber(sl),
-                                      std::to_string(v1_peaks.size()), std::to_string(shared),
+    std::vector<std::string> cells = {AllIndices()[j].name,
+                                      AllIndices()[j].description,
+                                      FormatNumber(mn),
+                                      FormatNumber(mx),
+                                      FormatNumber(p1),
+                                      FormatNumber(s1),
+                                      FormatNumber(pl),
+                                      FormatNumber(sl),
+                                      std::to_string(v1_peaks.size()),
+                                      std::to_string(shared),
                                       std::to_string(infinite)};
     summary.RowMixed(cells);
     md.push_back(cells);
@@ -134,7 +144,8 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
   std::ostringstream claims;
   claims << "- fraction of points with V2 < V1: " << FormatNumber(frac_below(values[1], v1)) << "\n"
          << "- fraction of points with V3 < V1: " << FormatNumber(frac_below(values[2], v1)) << "\n"
-         << "- fraction of points with V3 < V2: " << FormatNumber(frac_below(values[2], values[1])) << "\n"
+         << "- fraction of points with V3 < V2: " << FormatNumber(frac_below(values[2], values[1]))
+         << "\n"
          << "- Pearson(V4, V5): " << FormatNumber(stats::Pearson(values[3], values[4]))
          << ", Spearman(V4, V5): " << FormatNumber(stats::Spearman(values[3], values[4])) << "\n";
 
@@ -149,17 +160,17 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
       << " points). Correlations over the trajectory; a V1 peak is shared when the index has a "
          "local maximum within "
       << s.peak_window << " s of it.\n\n"
-      << MarkdownTable({"index", "description", "min", "max", "pearson_V1", "spearman_V1",
-                        "pearson_lnV1", "spearman_lnV1", "V1_peaks", "shared_peaks",
-                        "infinite_points"},
-                       md)
+      << MarkdownTable(
+             {"index", "description", "min", "max", "pearson_V1", "spearman_V1", "pearson_lnV1",
+              "spearman_lnV1", "V1_peaks", "shared_peaks", "infinite_points"},
+             md)
       << "\n## The paper's claims, measured\n\n"
       << claims.str();
   out.WriteText("summary.md", mdt.str());
   ExperimentReport rep{"index_comparison", out.final_path(), {}};
   if (ctx.plots) {
-    const std::string why = RunPlotScript(SourceDir() / "experiments" / "plots" / "index_comparison.py",
-                                          {out.staging().string()});
+    const std::string why = RunPlotScript(
+        SourceDir() / "experiments" / "plots" / "index_comparison.py", {out.staging().string()});
     if (!why.empty()) rep.notes.push_back(why);
   }
   out.Commit();

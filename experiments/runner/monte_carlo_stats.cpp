@@ -1,12 +1,12 @@
 #include "monte_carlo_stats.hpp"
 
-#include "stats.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
+
+#include "stats.hpp"
 
 namespace cmglab::mc {
 

@@ -1,7 +1,7 @@
 #include "output.hpp"
 
-#include <unistd.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <charconv>
 #include <cmath>
@@ -108,15 +108,19 @@ int RunArgv(const std::vector<std::string>& argv) {
 }
 }  // namespace
 
-std::string RunPlotScript(const std::filesystem::path& script, const std::vector<std::string>& args) {
+std::string RunPlotScript(const std::filesystem::path& script,
+                          const std::vector<std::string>& args) {
   const std::string py = "/usr/bin/python3";
   if (!std::filesystem::exists(py)) return "no /usr/bin/python3: figures not drawn (CSVs written)";
   if (RunArgv({py, "-c", "import matplotlib"}) != 0)
-    return "matplotlib is missing (apt-get install python3-matplotlib): figures not drawn (CSVs written)";
+    return "matplotlib is missing (apt-get install python3-matplotlib): figures not drawn (CSVs "
+           "written)";
   std::vector<std::string> argv = {py, script.string()};
   argv.insert(argv.end(), args.begin(), args.end());
   const int rc = RunArgv(argv);
-  if (rc != 0) return "plot script " + script.filename().string() + " failed (exit " + std::to_string(rc) + ")";
+  if (rc != 0)
+    return "plot script " + script.filename().string() + " failed (exit " + std::to_string(rc) +
+           ")";
   return "";
 }
 

@@ -53,9 +53,11 @@ std::string MarkdownTable(const std::vector<std::string>& header,
 // Runs a plotting script with Debian's python3 (/usr/bin/python3) if matplotlib is importable.
 // Returns an empty string on success, else a one-line reason (the caller reports it; the CSVs
 // stay). Arguments are passed as separate argv entries.
-std::string RunPlotScript(const std::filesystem::path& script, const std::vector<std::string>& args);
+std::string RunPlotScript(const std::filesystem::path& script,
+                          const std::vector<std::string>& args);
 
-// The repository root (for experiments/*.toml and plotting scripts): CMGLAB_SOURCE_DIR at build time.
+// The repository root (for experiments/*.toml and plotting scripts): CMGLAB_SOURCE_DIR at build
+// time.
 std::filesystem::path SourceDir();
 
 }  // namespace cmglab

@@ -16,8 +16,12 @@ double Rms(const std::vector<double>& x) {
   for (double v : x) s += v * v;
   return std::sqrt(s / x.size());
 }
-double Max(const std::vector<double>& x) { return x.empty() ? 0 : *std::max_element(x.begin(), x.end()); }
-double Min(const std::vector<double>& x) { return x.empty() ? 0 : *std::min_element(x.begin(), x.end()); }
+double Max(const std::vector<double>& x) {
+  return x.empty() ? 0 : *std::max_element(x.begin(), x.end());
+}
+double Min(const std::vector<double>& x) {
+  return x.empty() ? 0 : *std::min_element(x.begin(), x.end());
+}
 double Median(std::vector<double> x) {
   if (x.empty()) return 0;
   std::sort(x.begin(), x.end());

@@ -28,9 +28,9 @@ struct Settings {
 
 // Per-step event counts for the paper's claims (over every step, not the samples).
 struct Events {
-  long excess_steps = 0;        // torque error > error_threshold
-  long excess_episodes = 0;     // maximal runs of consecutive such steps
-  long excess_ill_steps = 0;    // … of which the condition number was > ill_conditioned
+  long excess_steps = 0;           // torque error > error_threshold
+  long excess_episodes = 0;        // maximal runs of consecutive such steps
+  long excess_ill_steps = 0;       // … of which the condition number was > ill_conditioned
   double fraction_favourable = 0;  // steps with condition number < condition_threshold
 };
 
@@ -123,16 +123,23 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
   for (int i = 1; i <= n; ++i) series_header.push_back("rate" + std::to_string(i));
   for (const char* h : {"uc1", "uc2", "uc3", "torque_error", "condition_number", "index_value"})
     series_header.push_back(h);
-  std::vector<std::string> sum_header = {"case", "law", "index", "hessian", "backend",
-                                         "max_torque_error", "rms_torque_error",
-                                         "max_condition_number", "mean_condition_number",
-                                         "max_rate_norm", "min_sigma3", "max_index_value"};
+  std::vector<std::string> sum_header = {"case",
+                                         "law",
+                                         "index",
+                                         "hessian",
+                                         "backend",
+                                         "max_torque_error",
+                                         "rms_torque_error",
+                                         "max_condition_number",
+                                         "mean_condition_number",
+                                         "max_rate_norm",
+                                         "min_sigma3",
+                                         "max_index_value"};
   for (int i = 1; i <= n; ++i) sum_header.push_back("final_gamma" + std::to_string(i));
-  for (const char* h : {"b_indefinite_steps", "b_modified_steps", "limited_steps",
-                        "fallback_steps", "infinite_steps", "steps", "excess_error_steps",
-                        "excess_error_episodes", "excess_error_ill_conditioned_steps",
-                        "fraction_favourable", "ns_per_step", "mean_solve_us",
-                        "max_rate_deviation"})
+  for (const char* h : {"b_indefinite_steps", "b_modified_steps", "limited_steps", "fallback_steps",
+                        "infinite_steps", "steps", "excess_error_steps", "excess_error_episodes",
+                        "excess_error_ill_conditioned_steps", "fraction_favourable", "ns_per_step",
+                        "mean_solve_us", "max_rate_deviation"})
     sum_header.push_back(h);
   CsvWriter summary(sum_header);
   std::vector<std::vector<std::string>> md;
@@ -158,12 +165,17 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
     }
     out.WriteText("series_" + name + ".csv", series.text());
     const double ns = st.steps ? 1e9 * st.seconds / st.steps : 0;
-    std::vector<std::string> cells = {name, o.law, o.law == "lee" ? ToString(o.index) : "",
-                                      o.law == "lee" ? ToString(eff.hessian) : "", o.backend,
-                                      FormatNumber(st.max_torque_error), FormatNumber(st.rms_torque_error),
+    std::vector<std::string> cells = {name,
+                                      o.law,
+                                      o.law == "lee" ? ToString(o.index) : "",
+                                      o.law == "lee" ? ToString(eff.hessian) : "",
+                                      o.backend,
+                                      FormatNumber(st.max_torque_error),
+                                      FormatNumber(st.rms_torque_error),
                                       FormatNumber(st.max_condition_number),
                                       FormatNumber(st.mean_condition_number),
-                                      FormatNumber(st.max_rate_norm), FormatNumber(st.min_sigma3),
+                                      FormatNumber(st.max_rate_norm),
+                                      FormatNumber(st.min_sigma3),
                                       FormatNumber(st.max_index_value)};
     for (int i = 0; i < n; ++i) cells.push_back(FormatNumber(st.final_gamma[i]));
     for (long v : {st.b_indefinite_steps, st.b_modified_steps, st.limited_steps, st.fallback_steps,
@@ -193,7 +205,8 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
   std::ostringstream mdt;
   mdt << "# Torque generation (paper §4.2, Figs. 3–4)\n\n"
       << "Array " << s.array.name() << ", explicit Euler dt = " << s.run.dt << " over "
-      << s.run.duration << " s, u^c = a sin(w t + phi). Torque error e_k = |F(gamma_{k+1}) "
+      << s.run.duration
+      << " s, u^c = a sin(w t + phi). Torque error e_k = |F(gamma_{k+1}) "
          "rate_k - u^c(t_k)|; statistics over every step. Case names: "
          "law[-index][-exact][-th<Th>][-floor][-rl<rate>][-<backend>]; lee cases without -exact "
          "use the paper's Hessian approximation; solver back-end cases (-ceres, -ipopt, -nlopt: "
@@ -203,8 +216,9 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
          "analytic laws). "
          "excess_error_*: steps (and episodes of consecutive "
          "steps) with torque error > "
-      << s.error_threshold << ", and of those the steps with condition number > " << s.ill_conditioned
-      << "; fraction_favourable: steps with condition number < " << s.condition_threshold
+      << s.error_threshold << ", and of those the steps with condition number > "
+      << s.ill_conditioned << "; fraction_favourable: steps with condition number < "
+      << s.condition_threshold
       << ". ns_per_step and mean_solve_us (the back-end's solve alone) are wall times on the "
          "machine that ran it (not reproducible bit for bit; everything else is).\n";
   for (const auto& [b, d] : s.backend_duration)
@@ -224,9 +238,9 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
         if (std::find(ran.begin(), ran.end(), w) != ran.end()) v.push_back(w);
       return v;
     };
-    const std::string why =
-        RunPlotScript(SourceDir() / "experiments" / "plots" / "torque_generation.py",
-                      {out.staging().string(), Join(present(s.fig3)), Join(present(s.fig4)), Join(ran)});
+    const std::string why = RunPlotScript(
+        SourceDir() / "experiments" / "plots" / "torque_generation.py",
+        {out.staging().string(), Join(present(s.fig3)), Join(present(s.fig4)), Join(ran)});
     if (!why.empty()) rep.notes.push_back(why);
   }
   out.Commit();

@@ -9,10 +9,9 @@
 //   cmglab::Array b = cmglab::MakeArray("pyramid6", beta);           // by name
 #pragma once
 
+#include <Eigen/Core>
 #include <string>
 #include <vector>
-
-#include <Eigen/Core>
 
 namespace cmglab {
 

@@ -20,33 +20,32 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode);
 template <int N>
 using IndexEvalFn = void (*)(IndexWorkspace<N>&, Order, const IndexOptions&, IndexResult<N>*);
 
-#define CMGLAB_DECLARE_INDEX(fn)                                                         \
-  template <int N>                                                                       \
-  void fn(IndexWorkspace<N>&, Order, const IndexOptions&, IndexResult<N>*);              \
+#define CMGLAB_DECLARE_INDEX(fn)                                                               \
+  template <int N>                                                                             \
+  void fn(IndexWorkspace<N>&, Order, const IndexOptions&, IndexResult<N>*);                    \
   extern template void fn<4>(IndexWorkspace<4>&, Order, const IndexOptions&, IndexResult<4>*); \
-  extern template void fn<kDynamic>(IndexWorkspace<kDynamic>&, Order, const IndexOptions&,  \
+  extern template void fn<kDynamic>(IndexWorkspace<kDynamic>&, Order, const IndexOptions&,     \
                                     IndexResult<kDynamic>*);
 
-#define CMGLAB_INSTANTIATE_INDEX(fn)                                                     \
-  template void fn<4>(IndexWorkspace<4>&, Order, const IndexOptions&, IndexResult<4>*);  \
-  template void fn<kDynamic>(IndexWorkspace<kDynamic>&, Order, const IndexOptions&,      \
+#define CMGLAB_INSTANTIATE_INDEX(fn)                                                    \
+  template void fn<4>(IndexWorkspace<4>&, Order, const IndexOptions&, IndexResult<4>*); \
+  template void fn<kDynamic>(IndexWorkspace<kDynamic>&, Order, const IndexOptions&,     \
                              IndexResult<kDynamic>*);
 
-CMGLAB_DECLARE_INDEX(EvalConditionNumber)   // V1
-CMGLAB_DECLARE_INDEX(EvalLogSigmaMin)       // V2
-CMGLAB_DECLARE_INDEX(EvalLogDet)            // V3
-CMGLAB_DECLARE_INDEX(EvalSigmaMin)          // V4
-CMGLAB_DECLARE_INDEX(EvalDet)               // V5
-CMGLAB_DECLARE_INDEX(EvalSigmaGap)          // V6
-CMGLAB_DECLARE_INDEX(EvalGram)              // V7
+CMGLAB_DECLARE_INDEX(EvalConditionNumber)  // V1
+CMGLAB_DECLARE_INDEX(EvalLogSigmaMin)      // V2
+CMGLAB_DECLARE_INDEX(EvalLogDet)           // V3
+CMGLAB_DECLARE_INDEX(EvalSigmaMin)         // V4
+CMGLAB_DECLARE_INDEX(EvalDet)              // V5
+CMGLAB_DECLARE_INDEX(EvalSigmaGap)         // V6
+CMGLAB_DECLARE_INDEX(EvalGram)             // V7
 
 // Applies the generic limiter of eq. (22) with J = out->limiter_quantity.
 template <int N>
 void LimitGeneric(const IndexOptions& options, Order order, IndexResult<N>* out) {
   out->epsilon = LimiterEpsilon(out->limiter_quantity, options.limiter_threshold);
   if (order == Order::kValue) return;
-  ApplyLimiter<N>(out->epsilon, &out->gradient,
-                  order == Order::kHessian ? &out->hessian : nullptr);
+  ApplyLimiter<N>(out->epsilon, &out->gradient, order == Order::kHessian ? &out->hessian : nullptr);
 }
 
 }  // namespace cmglab::internal

@@ -1,8 +1,7 @@
 // Intermediates shared by the indices: det/adjugate of A and singular-value derivatives.
+#include <Eigen/Eigenvalues>
 #include <cmath>
 #include <limits>
-
-#include <Eigen/Eigenvalues>
 
 #include "index_internal.hpp"
 
@@ -39,8 +38,8 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
   const int n = static_cast<int>(K.F.cols());
   // Eigenvectors only when derivatives are asked for (ascending order from Eigen).
   const bool vectors = order != Order::kValue;
-  Eigen::SelfAdjointEigenSolver<Mat3> es(K.A, vectors ? Eigen::ComputeEigenvectors
-                                                      : Eigen::EigenvaluesOnly);
+  Eigen::SelfAdjointEigenSolver<Mat3> es(
+      K.A, vectors ? Eigen::ComputeEigenvectors : Eigen::EigenvaluesOnly);
   for (int k = 0; k < 3; ++k) {
     ws->lambda[k] = es.eigenvalues()[2 - k];
     if (vectors) ws->X.col(k) = es.eigenvectors().col(2 - k);
@@ -48,7 +47,8 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
   // Groups of (numerically) repeated eigenvalues; group[k] is a label, members are contiguous.
   int group[3] = {0, 0, 0};
   for (int k = 1; k < 3; ++k) {
-    group[k] = group[k - 1] + ((ws->lambda[k - 1] - ws->lambda[k]) > kGroupTolerance * ws->lambda[0]);
+    group[k] =
+        group[k - 1] + ((ws->lambda[k - 1] - ws->lambda[k]) > kGroupTolerance * ws->lambda[0]);
   }
   double mean_lambda[3];
   for (int k = 0; k < 3; ++k) {
@@ -91,16 +91,16 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
         if (mode == HessianMode::kExact) {
           // λ_m,ij = x_mᵀ A,ij x_m + 2 Σ_{l∉C} (x_lᵀA,i x_m)(x_lᵀA,j x_m)/(λ_m − λ_l),
           // A,ii = 2(h_i h_iᵀ − f_i f_iᵀ), A,ij = 0 (i ≠ j).
-          h.diagonal() += 2.0 * (ws->Q.row(m).array().square() - ws->P.row(m).array().square())
-                                    .matrix()
-                                    .transpose();
+          h.diagonal() +=
+              2.0 *
+              (ws->Q.row(m).array().square() - ws->P.row(m).array().square()).matrix().transpose();
           for (int l = 0; l < 3; ++l) {
             if (group[l] == group[k]) continue;
-            ws->tmp_grad = -(ws->Q.row(l).cwiseProduct(ws->P.row(m)) +
-                             ws->P.row(l).cwiseProduct(ws->Q.row(m)))
-                                .transpose();
-            h.noalias() += (2.0 / (ws->lambda[m] - ws->lambda[l])) * ws->tmp_grad *
-                           ws->tmp_grad.transpose();
+            ws->tmp_grad =
+                -(ws->Q.row(l).cwiseProduct(ws->P.row(m)) + ws->P.row(l).cwiseProduct(ws->Q.row(m)))
+                     .transpose();
+            h.noalias() +=
+                (2.0 / (ws->lambda[m] - ws->lambda[l])) * ws->tmp_grad * ws->tmp_grad.transpose();
           }
         } else {
           // Paper appendix: (σ_m),ii = −y_im x_mᵀ f_i = −(x_mᵀ f_i)²/σ_m, cross terms zero.
@@ -111,7 +111,8 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
       if (mode == HessianMode::kExact) {
         // σ,ij = λ,ij/(2σ) − λ,i λ,j/(4σ³)
         h /= 2 * se;
-        h.noalias() -= (1.0 / (4 * se * se * se)) * ws->dsigma.row(k).transpose() * ws->dsigma.row(k);
+        h.noalias() -=
+            (1.0 / (4 * se * se * se)) * ws->dsigma.row(k).transpose() * ws->dsigma.row(k);
       }
     }
     ws->dsigma.row(k) /= 2 * ws->sigma_eff[k];  // σ,i = λ,i/(2σ)

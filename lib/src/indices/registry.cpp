@@ -1,14 +1,13 @@
 // The index registry: names, aliases and families of V1–V7, and the evaluation entry points.
 // Adding an index: one file lib/src/indices/vK_name.cpp defining its Eval function, a
 // CMGLAB_DECLARE_INDEX line in index_internal.hpp, an IndexId, and one row in each table below.
+#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
 #include <string>
-
-#include <Eigen/Eigenvalues>
 
 #include "index_internal.hpp"
 
@@ -26,7 +25,8 @@ template <int N>
 const std::vector<Entry<N>>& Table() {
   using F = IndexFamily;
   static const std::vector<Entry<N>> table = {
-      {{IndexId::kV1, "V1", "condition", "sigma1/sigma3 (condition number)", F::kSingularValue, true, true},
+      {{IndexId::kV1, "V1", "condition", "sigma1/sigma3 (condition number)", F::kSingularValue,
+        true, true},
        &internal::EvalConditionNumber<N>},
       {{IndexId::kV2, "V2", "logsigma", "-ln sigma3", F::kSingularValue, true, true},
        &internal::EvalLogSigmaMin<N>},
@@ -80,7 +80,8 @@ HessianMode HessianModeFromString(std::string_view s) {
   const std::string l = Lower(s);
   if (l == "exact") return HessianMode::kExact;
   if (l == "paper") return HessianMode::kPaper;
-  throw std::invalid_argument("unknown Hessian mode '" + std::string(s) + "' (known: exact, paper)");
+  throw std::invalid_argument("unknown Hessian mode '" + std::string(s) +
+                              "' (known: exact, paper)");
 }
 
 template <int N>
@@ -130,11 +131,11 @@ void EvaluateIndex(IndexId id, const IndexOptions& options, const ArrayModel<N>&
   EvaluateIndexOnKinematics(id, options, order, ws, out);
 }
 
-#define CMGLAB_INSTANTIATE(N)                                                                   \
-  template void ComputeConditioning<N>(IndexWorkspace<N>*, IndexResult<N>*);                   \
-  template void EvaluateIndexOnKinematics<N>(IndexId, const IndexOptions&, Order,               \
-                                             IndexWorkspace<N>*, IndexResult<N>*);              \
-  template void EvaluateIndex<N>(IndexId, const IndexOptions&, const ArrayModel<N>&,            \
+#define CMGLAB_INSTANTIATE(N)                                                        \
+  template void ComputeConditioning<N>(IndexWorkspace<N>*, IndexResult<N>*);         \
+  template void EvaluateIndexOnKinematics<N>(IndexId, const IndexOptions&, Order,    \
+                                             IndexWorkspace<N>*, IndexResult<N>*);   \
+  template void EvaluateIndex<N>(IndexId, const IndexOptions&, const ArrayModel<N>&, \
                                  const VecN<N>&, Order, IndexWorkspace<N>*, IndexResult<N>*);
 CMGLAB_INSTANTIATE(4)
 CMGLAB_INSTANTIATE(kDynamic)

@@ -9,8 +9,7 @@
 namespace cmglab::internal {
 
 template <int N>
-void EvalDet(IndexWorkspace<N>& ws, Order order, const IndexOptions& options,
-             IndexResult<N>* out) {
+void EvalDet(IndexWorkspace<N>& ws, Order order, const IndexOptions& options, IndexResult<N>* out) {
   out->value = -0.5 * ws.det;
   out->limiter_quantity = ws.det;
   if (order != Order::kValue) {
@@ -37,11 +36,13 @@ void EvalDet(IndexWorkspace<N>& ws, Order order, const IndexOptions& options,
       const MatN<N> Ahh = H.transpose() * ws.MH;
       // tr(A,iA,j) = 2[(f_iᵀh_j)(f_jᵀh_i) + (f_iᵀf_j)(h_iᵀh_j)]
       // tr(A(A,iA,j + A,jA,i)) = 2 T_ij,
-      // T_ij = (f_iᵀh_j)(f_jᵀAh_i) + (f_iᵀf_j)(h_iᵀAh_j) + (h_iᵀh_j)(f_iᵀAf_j) + (f_jᵀh_i)(f_iᵀAh_j)
+      // T_ij = (f_iᵀh_j)(f_jᵀAh_i) + (f_iᵀf_j)(h_iᵀAh_j) + (h_iᵀh_j)(f_iᵀAf_j) +
+      // (f_jᵀh_i)(f_iᵀAh_j)
       const double trA = A.trace();
-      out->hessian = -2.0 * trA * (ws.Cfh.cwiseProduct(ws.Cfh.transpose()) + ws.Cff.cwiseProduct(ws.Chh)) +
-                     2.0 * (ws.Cfh.cwiseProduct(Afh.transpose()) + ws.Cff.cwiseProduct(Ahh) +
-                            ws.Chh.cwiseProduct(Aff) + ws.Cfh.transpose().cwiseProduct(Afh));
+      out->hessian =
+          -2.0 * trA * (ws.Cfh.cwiseProduct(ws.Cfh.transpose()) + ws.Cff.cwiseProduct(ws.Chh)) +
+          2.0 * (ws.Cfh.cwiseProduct(Afh.transpose()) + ws.Cff.cwiseProduct(Ahh) +
+                 ws.Chh.cwiseProduct(Aff) + ws.Cfh.transpose().cwiseProduct(Afh));
       out->hessian.diagonal() += 2.0 * (ws.Phh.diagonal() - ws.Pff.diagonal());
       out->hessian *= -0.5;
     }

@@ -23,13 +23,12 @@ void EvalGram(IndexWorkspace<N>& ws, Order order, const IndexOptions& options,
       ws.Cff.noalias() = F.transpose() * F;
       ws.Chh.noalias() = H.transpose() * H;
       ws.Cfh.noalias() = F.transpose() * H;
-      out->hessian =
-          2.0 * (ws.Cfh.cwiseProduct(ws.Cfh.transpose()) + ws.Cff.cwiseProduct(ws.Chh));
+      out->hessian = 2.0 * (ws.Cfh.cwiseProduct(ws.Cfh.transpose()) + ws.Cff.cwiseProduct(ws.Chh));
       ws.MF.noalias() = A * F;
       // Diagonals only: h_iᵀAh_i − f_iᵀAf_i.
-      out->hessian.diagonal() += 2.0 * (H.cwiseProduct(ws.MH).colwise().sum() -
-                                        F.cwiseProduct(ws.MF).colwise().sum())
-                                           .transpose();
+      out->hessian.diagonal() +=
+          2.0 * (H.cwiseProduct(ws.MH).colwise().sum() - F.cwiseProduct(ws.MF).colwise().sum())
+                    .transpose();
     }
   }
   LimitGeneric(options, order, out);

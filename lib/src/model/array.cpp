@@ -1,7 +1,6 @@
 #include "cmglab/array.hpp"
 
 #include <Eigen/Geometry>
-
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -36,7 +35,8 @@ Array::Array(std::string name, Eigen::Matrix3Xd gimbal_axes, Eigen::Matrix3Xd h_
 namespace {
 void CheckSkew(const std::string& name, double beta) {
   if (!(beta > 0 && beta < std::numbers::pi / 2)) {
-    throw std::invalid_argument("array '" + name + "': skew angle beta must be in (0, 90) deg, got " +
+    throw std::invalid_argument("array '" + name +
+                                "': skew angle beta must be in (0, 90) deg, got " +
                                 std::to_string(beta * 180 / std::numbers::pi) + " deg");
   }
 }
@@ -66,7 +66,8 @@ Array MakePyramid(int n, double beta) {
 Array MakeRoof(int n, double beta) {
   const std::string name = "roof" + std::to_string(n);
   CheckSkew(name, beta);
-  if (n < 4 || n % 2 != 0) throw std::invalid_argument("array '" + name + "': needs an even n >= 4");
+  if (n < 4 || n % 2 != 0)
+    throw std::invalid_argument("array '" + name + "': needs an even n >= 4");
   const int k = n / 2;
   Eigen::Matrix3Xd g(3, n), h(3, n);
   const double sb = std::sin(beta), cb = std::cos(beta);
@@ -85,15 +86,19 @@ Array MakeRoof(int n, double beta) {
 Array MakeArray(const std::string& name, double beta) {
   auto parse_n = [&](const std::string& prefix) -> int {
     const std::string rest = name.substr(prefix.size());
-    if (rest.empty() || rest.size() > 3 || rest.find_first_not_of("0123456789") != std::string::npos)
+    if (rest.empty() || rest.size() > 3 ||
+        rest.find_first_not_of("0123456789") != std::string::npos)
       throw std::invalid_argument("unknown array '" + name + "'");
     return std::stoi(rest);
   };
   if (name.rfind("pyramid", 0) == 0) return MakePyramid(parse_n("pyramid"), beta);
   if (name.rfind("roof", 0) == 0) return MakeRoof(parse_n("roof"), beta);
-  throw std::invalid_argument("unknown array '" + name + "' (known: pyramid4, pyramid6, pyramid<N>, roof4, roof<2k>)");
+  throw std::invalid_argument("unknown array '" + name +
+                              "' (known: pyramid4, pyramid6, pyramid<N>, roof4, roof<2k>)");
 }
 
-std::vector<std::string> ArrayNames() { return {"pyramid4", "pyramid6", "pyramid<N>", "roof4", "roof<2k>"}; }
+std::vector<std::string> ArrayNames() {
+  return {"pyramid4", "pyramid6", "pyramid<N>", "roof4", "roof<2k>"};
+}
 
 }  // namespace cmglab

@@ -45,7 +45,8 @@ TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<
     } else {
       ++s.nonfinite_steps;
     }
-    if (std::isfinite(r.index_value)) s.max_index_value = std::max(s.max_index_value, r.index_value);
+    if (std::isfinite(r.index_value))
+      s.max_index_value = std::max(s.max_index_value, r.index_value);
     s.max_rate_norm = std::max(s.max_rate_norm, r.rates.norm());
     s.min_sigma3 = std::min(s.min_sigma3, ws.index_result.singular_values[2]);
     const SteerDiagnostics& d = r.diagnostics;

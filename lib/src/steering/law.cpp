@@ -1,13 +1,12 @@
 // The steering-law base, the registry of laws and back-ends, and shared helpers.
 // Adding a law: one file lib/src/steering/<name>.cpp with its factory, a CMGLAB_DECLARE_LAW
 // line in laws_internal.hpp and one row in Registry() below.
+#include <Eigen/Cholesky>
+#include <Eigen/SVD>
 #include <cmath>
 #include <map>
 #include <mutex>
 #include <stdexcept>
-
-#include <Eigen/Cholesky>
-#include <Eigen/SVD>
 
 #include "laws_internal.hpp"
 
@@ -25,7 +24,8 @@ bool LawOptions::IsValid(std::string* error) const {
   if (!(b_floor > 0) || !std::isfinite(b_floor)) return fail("b_floor must be > 0");
   if (!(lambda0 >= 0) || !std::isfinite(lambda0)) return fail("lambda0 must be >= 0");
   if (!std::isfinite(mu)) return fail("mu must be finite");
-  if (!std::isfinite(dither_amplitude) || !std::isfinite(dither_frequency) || !dither_phase.allFinite())
+  if (!std::isfinite(dither_amplitude) || !std::isfinite(dither_frequency) ||
+      !dither_phase.allFinite())
     return fail("gsr dither parameters must be finite");
   if (!std::isfinite(lg_gain)) return fail("lg gain k must be finite");
   if (!(rate_limit >= 0) || !std::isfinite(rate_limit)) return fail("rate limit must be >= 0");
@@ -98,8 +98,8 @@ void SteeringLaw<N>::Compute(const ArrayModel<N>& model, const VecN<N>& gamma, c
     return;
   }
   if (!have_index) {
-    EvaluateIndexOnKinematics<N>(options_.index, {options_.hessian, 0.0}, Order::kValue,
-                                 &ws->index, &ir);
+    EvaluateIndexOnKinematics<N>(options_.index, {options_.hessian, 0.0}, Order::kValue, &ws->index,
+                                 &ir);
     out->index_value = ir.value;
   }
   ComputeConditioning<N>(&ws->index, &ir);
@@ -181,8 +181,10 @@ std::unique_ptr<SteeringLaw<N>> MakeSteeringLaw(const LawOptions& options) {
     std::lock_guard<std::mutex> lock(BackendMutex());
     for (const auto& b : Backends()) {
       if (b.name != options.backend) continue;
-      if constexpr (N == 4) return b.make4(options);
-      else return b.make_dynamic(options);
+      if constexpr (N == 4)
+        return b.make4(options);
+      else
+        return b.make_dynamic(options);
     }
     std::vector<std::string> names = {"analytic"};
     for (const auto& b : Backends()) names.push_back(b.name);
@@ -191,12 +193,14 @@ std::unique_ptr<SteeringLaw<N>> MakeSteeringLaw(const LawOptions& options) {
   }
   for (const auto& e : Registry()) {
     if (options.law == e.name) {
-      if constexpr (N == 4) return e.make4(options);
-      else return e.make_dynamic(options);
+      if constexpr (N == 4)
+        return e.make4(options);
+      else
+        return e.make_dynamic(options);
     }
   }
-  throw std::invalid_argument("unknown steering law '" + options.law + "' (known: " +
-                              Join(SteeringLawNames()) + ")");
+  throw std::invalid_argument("unknown steering law '" + options.law +
+                              "' (known: " + Join(SteeringLawNames()) + ")");
 }
 
 template class SteeringLaw<4>;

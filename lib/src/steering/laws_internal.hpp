@@ -5,14 +5,14 @@
 
 namespace cmglab::internal {
 
-#define CMGLAB_DECLARE_LAW(fn)                                                   \
-  template <int N>                                                               \
-  std::unique_ptr<SteeringLaw<N>> fn(const LawOptions& options);                 \
-  extern template std::unique_ptr<SteeringLaw<4>> fn<4>(const LawOptions&);      \
+#define CMGLAB_DECLARE_LAW(fn)                                              \
+  template <int N>                                                          \
+  std::unique_ptr<SteeringLaw<N>> fn(const LawOptions& options);            \
+  extern template std::unique_ptr<SteeringLaw<4>> fn<4>(const LawOptions&); \
   extern template std::unique_ptr<SteeringLaw<kDynamic>> fn<kDynamic>(const LawOptions&);
 
-#define CMGLAB_INSTANTIATE_LAW(fn)                                        \
-  template std::unique_ptr<SteeringLaw<4>> fn<4>(const LawOptions&);      \
+#define CMGLAB_INSTANTIATE_LAW(fn)                                   \
+  template std::unique_ptr<SteeringLaw<4>> fn<4>(const LawOptions&); \
   template std::unique_ptr<SteeringLaw<kDynamic>> fn<kDynamic>(const LawOptions&);
 
 CMGLAB_DECLARE_LAW(MakePinvLaw)  // pinv.cpp

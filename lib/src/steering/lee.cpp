@@ -32,8 +32,8 @@ class LeeLaw final : public SteeringLaw<N> {
     if (o.W.size() > 0) {
       if (o.W.rows() != n) {
         throw std::invalid_argument("W is " + std::to_string(o.W.rows()) + "x" +
-                                    std::to_string(o.W.cols()) + ", expected " +
-                                    std::to_string(n) + "x" + std::to_string(n));
+                                    std::to_string(o.W.cols()) + ", expected " + std::to_string(n) +
+                                    "x" + std::to_string(n));
       }
       ws->B = o.W;
     } else {

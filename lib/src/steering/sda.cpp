@@ -2,9 +2,8 @@
 // singular value is inverted softly: γ̇ = Y diag(1/σ1, 1/σ2, σ3/(σ3² + λ)) Xᵀ u.
 // Since y_k = Fᵀx_k/σ_k this is γ̇ = Fᵀ X diag(1/λ1, 1/λ2, 1/(λ3 + λ)) Xᵀ u (λ_k = σ_k²), which
 // never divides by σ3 and stays finite at a singular state; λ = λ0 exp(−μ det FFᵀ).
-#include <cmath>
-
 #include <Eigen/Eigenvalues>
+#include <cmath>
 
 #include "laws_internal.hpp"
 

@@ -3,9 +3,8 @@
 //   gsr (Wie, Bailey & Heiberg 2001):      γ̇ = Fᵀ(FFᵀ + λE(t))⁻¹u,
 //        E = [[1, ε3, ε2], [ε3, 1, ε1], [ε2, ε1, 1]],  ε_i = ε0 sin(ω_ε t + φ_i)
 // with λ = λ0 exp(−μ det FFᵀ). Both trade torque error for bounded rates near singularity.
-#include <cmath>
-
 #include <Eigen/LU>
+#include <cmath>
 
 #include "laws_internal.hpp"
 
@@ -26,7 +25,8 @@ class SrLaw final : public SteeringLaw<N> {
     Mat3 E = Mat3::Identity();
     if (dither_) {
       Vec3 e;
-      for (int i = 0; i < 3; ++i) e[i] = o.dither_amplitude * std::sin(o.dither_frequency * t + o.dither_phase[i]);
+      for (int i = 0; i < 3; ++i)
+        e[i] = o.dither_amplitude * std::sin(o.dither_frequency * t + o.dither_phase[i]);
       E(0, 1) = E(1, 0) = e[2];
       E(0, 2) = E(2, 0) = e[1];
       E(1, 2) = E(2, 1) = e[0];

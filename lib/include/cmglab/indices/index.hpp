@@ -15,13 +15,15 @@
 // At and near singularity nothing is NaN:
 //   - σ3 is reported 0 when λ3 ≤ 16ε‖A‖_F and det A is treated as 0 when det ≤ 16ε‖A‖_F³ (below
 //     what floating point resolves); then V1, V2, V3 are +∞ and `singular` is set;
-//   - derivatives of the infinite indices are then evaluated at that resolution floor (finite, huge);
+//   - derivatives of the infinite indices are then evaluated at that resolution floor (finite,
+//   huge);
 //   - with a limiter threshold Th > 0 (eq. 22) the gradient is scaled by ε and the Hessian by ε²,
 //     ε = min(1, J/Th), J = σ3 (σ-based) or det A (determinant-based); for V3 this is done in the
 //     adjugate form of eq. (21, corrected), exact and finite at det A = 0.
 //
 //   cmglab::IndexWorkspace<4> ws;  cmglab::IndexResult<4> r;
-//   cmglab::EvaluateIndex(cmglab::IndexId::kV3, {}, model, gamma, cmglab::Order::kHessian, &ws, &r);
+//   cmglab::EvaluateIndex(cmglab::IndexId::kV3, {}, model, gamma, cmglab::Order::kHessian, &ws,
+//   &r);
 #pragma once
 
 #include <string>
@@ -39,7 +41,7 @@ enum class Order { kValue = 0, kGradient = 1, kHessian = 2 };
 // What the index is built from; decides J of the limiter and which intermediates are needed.
 enum class IndexFamily { kSingularValue, kDeterminant, kGram };
 
-std::string ToString(IndexId id);  // "V1" ...
+std::string ToString(IndexId id);     // "V1" ...
 std::string ToString(HessianMode m);  // "exact" | "paper"
 // Accept "V1".."V7" in either case, or the alias (e.g. "condition", "logdet"). Throw
 // std::invalid_argument naming the unknown string.
@@ -62,16 +64,16 @@ struct IndexResult {
   Vec3 singular_values = Vec3::Zero();
   double det = 0;  // det A (every index)
   double condition_number = 0;
-  double limiter_quantity = 0;          // J of eq. (22)
-  double epsilon = 1;                   // ε of eq. (22) that was applied (1 without limiter)
-  bool singular = false;                // below floating-point resolution of a singularity
+  double limiter_quantity = 0;  // J of eq. (22)
+  double epsilon = 1;           // ε of eq. (22) that was applied (1 without limiter)
+  bool singular = false;        // below floating-point resolution of a singularity
 };
 
 // Per-evaluation intermediates, sized once; reuse across calls (no allocation for N = 4).
 template <int N>
 struct IndexWorkspace {
   Kinematics<N> kin;
-  Mat3 adj;      // adj A
+  Mat3 adj;  // adj A
   double det = 0, det_tol = 0, det_eff = 0;
   // Singular-value data: eigen-decomposition of A, descending.
   Vec3 lambda, sigma, sigma_eff;
@@ -93,7 +95,7 @@ struct IndexInfo {
   const char* alias;        // "condition"
   const char* description;  // "σ1/σ3, condition number"
   IndexFamily family;
-  bool infinite;  // → +∞ at singularity
+  bool infinite;      // → +∞ at singularity
   bool modes_differ;  // kPaper differs from kExact
 };
 

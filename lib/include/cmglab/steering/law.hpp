@@ -40,8 +40,9 @@ struct LawOptions {
   // W of eq. (8); empty means the identity.
   Eigen::MatrixXd W;
   double limiter_threshold = 0.0;  // Th of eq. (22); 0 = off
-  // Remedy for an indefinite B = W + cB̂: floor B's eigenvalues at b_floor (B := V max(Λ, b_floor) Vᵀ).
-  // Off by default, so that the paper's cases run the law as written (indefinite steps counted).
+  // Remedy for an indefinite B = W + cB̂: floor B's eigenvalues at b_floor (B := V max(Λ, b_floor)
+  // Vᵀ). Off by default, so that the paper's cases run the law as written (indefinite steps
+  // counted).
   bool b_eigenvalue_floor = false;
   double b_floor = 0.1;
   // Singularity-robust parameters (NOTES.md §6): λ = λ0 exp(−μ det FFᵀ), for sr, gsr, sda.
@@ -65,15 +66,15 @@ struct LawOptions {
 };
 
 struct SteerDiagnostics {
-  bool b_indefinite = false;       // B = W + cB̂ had an eigenvalue ≤ 0 (lee)
-  bool b_modified = false;         // the eigenvalue floor changed B (lee, remedy on)
-  double epsilon = 1.0;            // limiter ε of eq. (22)
-  double sr_lambda = 0.0;          // λ of sr/gsr/sda
-  bool fallback = false;           // the SVD pseudo-inverse replaced the law this step
-  bool rate_limited = false;       // the rate limit scaled the rates
-  bool singular = false;           // FFᵀ singular to floating-point resolution
-  bool solver_used = false;        // a solver back-end solved eq. (8) this step (`solver` is set)
-  SolverSummary solver;            // termination, iterations, objective, residual, time, …
+  bool b_indefinite = false;  // B = W + cB̂ had an eigenvalue ≤ 0 (lee)
+  bool b_modified = false;    // the eigenvalue floor changed B (lee, remedy on)
+  double epsilon = 1.0;       // limiter ε of eq. (22)
+  double sr_lambda = 0.0;     // λ of sr/gsr/sda
+  bool fallback = false;      // the SVD pseudo-inverse replaced the law this step
+  bool rate_limited = false;  // the rate limit scaled the rates
+  bool singular = false;      // FFᵀ singular to floating-point resolution
+  bool solver_used = false;   // a solver back-end solved eq. (8) this step (`solver` is set)
+  SolverSummary solver;       // termination, iterations, objective, residual, time, …
 };
 
 template <int N>
