@@ -1,7 +1,7 @@
 // Per-step time of every steering law on the 4-CMG pyramid (fixed-size path), side by side,
 // and the whole default torque-generation experiment (compute only: no CSV, no plots).
-//   build/benchmarks/steering_benchmark --benchmark_repetitions=5
-//   --benchmark_report_aggregates_only=true
+//   build/benchmarks/steering_benchmark
+//       --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -56,51 +56,25 @@ LawOptions Law(const std::string& name, IndexId id = IndexId::kV3,
   return o;
 }
 
-BENCHMARK_CAPTURE(BM_LawStep, pinv, Law("pinv"))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, sr, Law("sr"))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, gsr, Law("gsr"))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, sda, Law("sda"))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lg, Law("lg"))->ArgName("diagnostics")->Arg(0)->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V1_paper, Law("lee", IndexId::kV1))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V1_exact, Law("lee", IndexId::kV1, HessianMode::kExact))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V2_paper, Law("lee", IndexId::kV2))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V2_exact, Law("lee", IndexId::kV2, HessianMode::kExact))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V3, Law("lee", IndexId::kV3))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V3_th0 .1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V4_exact, Law("lee", IndexId::kV4, HessianMode::kExact))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V5, Law("lee", IndexId::kV5))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V6_exact, Law("lee", IndexId::kV6, HessianMode::kExact))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
-BENCHMARK_CAPTURE(BM_LawStep, lee_V7, Law("lee", IndexId::kV7))
-    ->ArgName("diagnostics")
-    ->Arg(0)
-    ->Arg(1);
+// Each law with diagnostics off (0: rates only, the fast path) and on (1: everything the
+// experiments record).
+#define LAW_STEP_BENCHMARK(name, law) \
+  BENCHMARK_CAPTURE(BM_LawStep, name, law)->ArgName("diagnostics")->Arg(0)->Arg(1)
+LAW_STEP_BENCHMARK(pinv, Law("pinv"));
+LAW_STEP_BENCHMARK(sr, Law("sr"));
+LAW_STEP_BENCHMARK(gsr, Law("gsr"));
+LAW_STEP_BENCHMARK(sda, Law("sda"));
+LAW_STEP_BENCHMARK(lg, Law("lg"));
+LAW_STEP_BENCHMARK(lee_V1_paper, Law("lee", IndexId::kV1));
+LAW_STEP_BENCHMARK(lee_V1_exact, Law("lee", IndexId::kV1, HessianMode::kExact));
+LAW_STEP_BENCHMARK(lee_V2_paper, Law("lee", IndexId::kV2));
+LAW_STEP_BENCHMARK(lee_V2_exact, Law("lee", IndexId::kV2, HessianMode::kExact));
+LAW_STEP_BENCHMARK(lee_V3, Law("lee", IndexId::kV3));
+LAW_STEP_BENCHMARK(lee_V3_th0_1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1));
+LAW_STEP_BENCHMARK(lee_V4_exact, Law("lee", IndexId::kV4, HessianMode::kExact));
+LAW_STEP_BENCHMARK(lee_V5, Law("lee", IndexId::kV5));
+LAW_STEP_BENCHMARK(lee_V6_exact, Law("lee", IndexId::kV6, HessianMode::kExact));
+LAW_STEP_BENCHMARK(lee_V7, Law("lee", IndexId::kV7));
 
 // The default §4.2 experiment's analytic cases, 40 s at Δt = 0.001 each, compute only.
 void BM_TorqueGenerationExperiment(benchmark::State& state) {

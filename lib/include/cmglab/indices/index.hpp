@@ -22,8 +22,8 @@
 //     adjugate form of eq. (21, corrected), exact and finite at det A = 0.
 //
 //   cmglab::IndexWorkspace<4> ws;  cmglab::IndexResult<4> r;
-//   cmglab::EvaluateIndex(cmglab::IndexId::kV3, {}, model, gamma, cmglab::Order::kHessian, &ws,
-//   &r);
+//   cmglab::EvaluateIndex(cmglab::IndexId::kV3, {}, model, gamma, cmglab::Order::kHessian,
+//                         &ws, &r);
 #pragma once
 
 #include <string>
