@@ -207,7 +207,7 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
 
   // 2. Formulations of the steering law.
   Table t2{"formulations",
-           {"formulation", "index", "step ns", "fallback steps (4.2)",
+           {"formulation", "index", "steps (4.2)", "step ns", "fallback steps (4.2)",
             "max rate deviation from eq. 7 (4.2)", "max torque err (4.2)", "max cond (4.2)",
             "mean solve us (4.2)"},
            {},
@@ -220,6 +220,7 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
       const std::string name = b == "analytic" ? "analytic eq. (7)" : b + " on eq. (8)";
       Push(&t2,
            {{idx, std::nullopt},
+            {"", tg_num(c, "steps")},
             {"", Positive(bench.Get("law/" + c))},
             {"", tg_num(c, "fallback_steps")},
             {"", b == "analytic" ? std::optional<double>(0.0) : tg_num(c, "max_rate_deviation")},
@@ -296,6 +297,10 @@ void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& benc
        << MarkdownTable(t->header, t->rows) << "\n";
     AddCsv(*t, &csv);
   }
+  md << "Table 2: the analytic rows are the exact-Hessian cases (as the back-ends use); \"steps\" "
+        "is the horizon of each case at dt = 0.001 s (a back-end may run a shorter horizon, set "
+        "in torque_generation.toml [backends], so its maxima cover less of the trajectory); the "
+        "rate deviation is max |rates - eq. (7) rates| at the same state.\n\n";
   md << "Case names (law[-index][-exact][-th<Th>][-floor][-<backend>]) are those of "
         "torque_generation/summary.md and spacecraft_control/summary.md; lee without -exact uses "
         "the paper's Hessian approximation.\n";

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "cmglab/small_cholesky.hpp"
 #include "laws_internal.hpp"
 
 namespace cmglab {
@@ -42,12 +43,12 @@ bool LawOptions::IsValid(std::string* error) const {
 namespace internal {
 bool SolveSymmetric3(const Mat3& A, const Vec3& b, Vec3* x) {
   // Fast path: Cholesky, accepted when its pivots show a reciprocal condition ≥ 1e-14.
-  Eigen::LLT<Mat3> llt(A);
-  if (llt.info() == Eigen::Success) {
-    const auto d = llt.matrixLLT().diagonal();
-    const double lo = d.minCoeff(), hi = d.maxCoeff();
-    if (lo * lo >= 1e-14 * hi * hi) {
-      *x = llt.solve(b);
+  SmallCholesky<3> chol;
+  if (chol.Compute(A)) {
+    const Vec3& d = chol.Pivots();  // d_j = (L_jj of the LLᵀ factor)²
+    if (d.minCoeff() >= 1e-14 * d.maxCoeff()) {
+      *x = b;
+      chol.SolveInPlace(x);
       return x->allFinite();
     }
   }

@@ -1,6 +1,9 @@
 // Factories of the built-in laws (one file each), used by the registry in law.cpp.
 #pragma once
 
+#include <Eigen/Cholesky>
+
+#include "cmglab/small_cholesky.hpp"
 #include "cmglab/steering/law.hpp"
 
 namespace cmglab::internal {
@@ -25,5 +28,28 @@ CMGLAB_DECLARE_LAW(MakeLgLaw)    // lg.cpp
 // Solves A x = b for the symmetric 3×3 A; returns false if A is singular to working precision
 // (reciprocal condition below 1e-14) or the result is not finite.
 bool SolveSymmetric3(const Mat3& A, const Vec3& b, Vec3* x);
+
+// Y = B⁻¹Fᵀ and Bn = B⁻¹n by Cholesky; false (outputs untouched) if B is not positive definite.
+// Fixed N: the unrolled SmallCholesky (LDLᵀ); dynamic N: Eigen's LLT.
+template <int N>
+bool FactorAndSolve(const MatN<N>& B, const Mat3N<N>& F, const VecN<N>& n,
+                    Eigen::Matrix<double, N, 3>* Y, VecN<N>* Bn) {
+  if constexpr (N != kDynamic) {
+    SmallCholesky<N> chol;
+    if (!chol.Compute(B)) return false;
+    Eigen::Matrix<double, N, 4> r;  // [Fᵀ n], solved together
+    r.template leftCols<3>() = F.transpose();
+    r.col(3) = n;
+    chol.SolveInPlace(&r);
+    *Y = r.template leftCols<3>();
+    *Bn = r.col(3);
+  } else {
+    Eigen::LLT<MatN<N>> llt(B);
+    if (llt.info() != Eigen::Success) return false;
+    *Y = llt.solve(F.transpose());
+    *Bn = llt.solve(n);
+  }
+  return true;
+}
 
 }  // namespace cmglab::internal

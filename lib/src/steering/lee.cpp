@@ -44,10 +44,8 @@ class LeeLaw final : public SteeringLaw<N> {
       out->rates.setConstant(n, std::numeric_limits<double>::quiet_NaN());  // → fallback
       return true;
     }
-    Eigen::LLT<MatN<N>> llt(ws->B);
-    if (llt.info() == Eigen::Success) {
-      ws->Y = llt.solve(k.F.transpose());
-      ws->Bn = llt.solve(ir.gradient);
+    if (FactorAndSolve(ws->B, k.F, ir.gradient, &ws->Y, &ws->Bn)) {
+      // B positive definite: Y = B⁻¹Fᵀ, Bn = B⁻¹n.
     } else {
       out->diagnostics.b_indefinite = true;
       if (o.b_eigenvalue_floor) {

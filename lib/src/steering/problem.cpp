@@ -179,11 +179,7 @@ bool SteeringProblem<N>::AnalyticRates(VecN<N>* rates) const {
   if (!B_.allFinite() || !n.allFinite()) return false;
   Eigen::Matrix<double, N, 3> Y;
   VecN<N> Bn;
-  Eigen::LLT<MatN<N>> llt(B_);
-  if (llt.info() == Eigen::Success) {
-    Y = llt.solve(kin_.F.transpose());
-    Bn = llt.solve(n);
-  } else {
+  if (!internal::FactorAndSolve<N>(B_, kin_.F, n, &Y, &Bn)) {  // as the analytic law (lee.cpp)
     Eigen::LDLT<MatN<N>> ldlt(B_);  // indefinite B: as lee without the floor
     Y = ldlt.solve(kin_.F.transpose());
     Bn = ldlt.solve(n);
