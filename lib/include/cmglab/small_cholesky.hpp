@@ -67,6 +67,14 @@ class SmallCholesky {
     }
   }
 
+  // A⁻¹ b.
+  template <typename Derived>
+  typename Derived::PlainObject Solve(const Eigen::MatrixBase<Derived>& b) const {
+    typename Derived::PlainObject x = b;
+    SolveInPlace(&x);
+    return x;
+  }
+
  private:
   Matrix L_ = Matrix::Identity();
   Vector d_ = Vector::Zero(), inv_d_ = Vector::Zero();

@@ -58,7 +58,7 @@ SpacecraftModel<N>::SpacecraftModel(const Array& a, const SpacecraftParameters& 
                    p.I_ch * array.h0 * array.h0.transpose() +
                    p.I_cf * array.f0 * array.f0.transpose();
   J_body = p.J_T - cmg;
-  J_T_llt.compute(p.J_T);
+  J_T_llt.Compute(p.J_T);
   if (p.inertia == InertiaModel::kConsistent && !(MinEigenvalue(J_body) > 0))
     throw std::invalid_argument(
         "spacecraft: J_body = J_T - sum of the CMG inertias at gamma = 0 is not positive definite");
@@ -81,7 +81,9 @@ void ComputeSpacecraftState(const SpacecraftModel<N>& m, const VecN<N>& gamma,
     s->J.noalias() += p.I_ch * s->kin.H * s->kin.H.transpose();
     s->J += p.I_cf * s->kin.A;
   }
-  s->J_llt.compute(s->J);
+  // J_body is positive definite (checked by the model) and the CMG terms are semidefinite.
+  if (!s->J_llt.Compute(s->J))
+    throw std::runtime_error("spacecraft: J_T(gamma) is not positive definite");
 }
 
 template <int N>
@@ -117,7 +119,7 @@ Vec3 AngularAccelerationWithTorque(const SpacecraftModel<N>& m, const Spacecraft
                                    const Vec3& omega, const VecN<N>& rates, const Vec3& tau) {
   // J_T ω̇ = −ω × J_T ω − I_wh Ω F γ̇ + τ_i + τ_e                                     eq. (4)
   const Vec3 rhs = -omega.cross(s.J * omega) - m.wheel_momentum() * (s.kin.F * rates) + tau;
-  return s.J_llt.solve(rhs);
+  return s.J_llt.Solve(rhs);
 }
 
 template <int N>

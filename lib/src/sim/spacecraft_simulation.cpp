@@ -84,13 +84,14 @@ void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
   const Vec3 tau_fixed = InternalTorqueFixed(m, st, omega, gamma_ddot);
   const Vec3 base = o.K_P * (st.J * (omega - out->omega_e)) - omega.cross(Jw) + tau_fixed;
   const int evaluations = o.tau_i == TauIMode::kFixedPoint ? o.tau_i_iterations : 1;
+  ws->steer.index.kin = st.kin;  // the law works on the kinematics computed above
   const bool diagnostics = ws->steer.diagnostics;
   out->rates = rate_estimate;
   for (int it = 0; it < evaluations; ++it) {
     out->u = (base + InternalTorqueRate(m, st, omega, out->rates)) / hw;
     // Only the last iteration's diagnostics are reported.
     ws->steer.diagnostics = diagnostics && it + 1 == evaluations;
-    law.Compute(m.array, gamma, out->u, t, &ws->steer, &ws->steer_result);
+    law.ComputeOnKinematics(out->u, t, &ws->steer, &ws->steer_result);
     out->rates = ws->steer_result.rates;
   }
   ws->steer.diagnostics = diagnostics;
@@ -98,7 +99,7 @@ void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
   // J_T ω̇ = −ω × J_T ω − I_wh Ω F γ̇ + τ_i(γ̇, γ̈) + τ_e                                eq. (4)
   const Vec3 rhs = -omega.cross(Jw) - hw * (st.kin.F * out->rates) + tau_fixed +
                    InternalTorqueRate(m, st, omega, out->rates) + out->tau_e;
-  out->omega_dot = st.J_llt.solve(rhs);
+  out->omega_dot = st.J_llt.Solve(rhs);
 }
 
 template <int N>

@@ -81,9 +81,16 @@ template <int N>
 void SteeringLaw<N>::Compute(const ArrayModel<N>& model, const VecN<N>& gamma, const Vec3& u,
                              double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const {
   if (!gamma.allFinite()) throw std::invalid_argument("gimbal angles must be finite");
+  ComputeKinematics(model, gamma, &ws->index.kin);
+  ComputeOnKinematics(u, t, ws, out);
+}
+
+template <int N>
+void SteeringLaw<N>::ComputeOnKinematics(const Vec3& u, double t, SteerWorkspace<N>* ws,
+                                         SteerResult<N>* out) const {
   if (!u.allFinite()) throw std::invalid_argument("commanded torque must be finite");
   if (!std::isfinite(t)) throw std::invalid_argument("time must be finite");
-  ComputeKinematics(model, gamma, &ws->index.kin);
+  if (!ws->index.kin.F.allFinite()) throw std::invalid_argument("gimbal angles must be finite");
   out->diagnostics = SteerDiagnostics{};
   IndexResult<N>& ir = ws->index_result;
   const bool have_index = Rates(u, t, ws, out);

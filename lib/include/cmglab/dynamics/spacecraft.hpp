@@ -45,6 +45,7 @@
 #include <string_view>
 
 #include "cmglab/kinematics.hpp"
+#include "cmglab/small_cholesky.hpp"
 
 namespace cmglab {
 
@@ -97,7 +98,7 @@ struct SpacecraftModel {
   SpacecraftParameters params;
   ExternalTorque external_torque;
   Mat3 J_body;               // J_T − Σ I_c,i(0) (used by kConsistent only)
-  Eigen::LLT<Mat3> J_T_llt;  // factor of the constant J_T (kPaper)
+  SmallCholesky<3> J_T_llt;  // factor of the constant J_T (kPaper)
   double wheel_momentum() const { return params.I_wh * params.Omega; }  // I_wh Ω (N m s)
   int size() const { return array.size(); }
 };
@@ -108,7 +109,7 @@ struct SpacecraftState {
   Kinematics<N> kin;
   Vec3 h_sum;  // Σ h_i
   Mat3 J;
-  Eigen::LLT<Mat3> J_llt;
+  SmallCholesky<3> J_llt;
 };
 
 // Fills *s at γ. Throws std::invalid_argument for a wrong number of angles.

@@ -112,6 +112,11 @@ class SteeringLaw {
   // inputs.
   void Compute(const ArrayModel<N>& model, const VecN<N>& gamma, const Vec3& u, double t,
                SteerWorkspace<N>* ws, SteerResult<N>* out) const;
+  // The same when the caller has already put the kinematics at γ into ws->index.kin (the
+  // spacecraft loop computes them for its own model): saves recomputing sin/cos of every angle.
+  // Throws std::invalid_argument for non-finite kinematics, torque or time.
+  void ComputeOnKinematics(const Vec3& u, double t, SteerWorkspace<N>* ws,
+                           SteerResult<N>* out) const;
 
  protected:
   // The law proper: ws->index.kin holds H, F, A at γ. Sets out->rates and diagnostics; may set
