@@ -35,6 +35,11 @@ std::string Cell(std::optional<double> v, int digits = 4) {
   if (!v) return "n/a";
   if (std::isinf(*v)) return "inf";
   std::ostringstream os;
+  // Counts (steps, fallbacks) print whole; %g would turn 40000 into 4e+04.
+  if (*v == std::round(*v) && std::abs(*v) < 1e9) {
+    os << static_cast<long long>(*v);
+    return os.str();
+  }
   os.precision(digits);
   os << *v;
   return os.str();
