@@ -237,6 +237,15 @@ struct LoopCase {
 
 class ClosedLoopTest : public ::testing::TestWithParam<LoopCase> {};
 
+// The case's law with ρ = 0.1.
+std::unique_ptr<SteeringLaw<4>> LoopLaw(const LoopCase& c) {
+  LawOptions o;
+  o.law = c.law;
+  o.index = c.index;
+  o.rho = 0.1;
+  return MakeSteeringLaw<4>(o);
+}
+
 // Random states well away from singularity (σ3 ≥ 0.3).
 std::vector<State> LoopStates(const Array& a, std::uint64_t seed, int count) {
   std::mt19937_64 rng(seed);
@@ -252,11 +261,7 @@ TEST_P(ClosedLoopTest, TorqueExactLawGivesFirstOrderTracking) {
   const LoopCase& c = GetParam();
   const Array a = Pyramid();
   const SpacecraftModel<4> m(a, Params(c.inertia));
-  LawOptions o;
-  o.law = c.law;
-  o.index = c.index;
-  o.rho = 0.1;
-  const auto law = MakeSteeringLaw<4>(o);
+  const auto law = LoopLaw(c);
   RateControlOptions ctrl;
   ctrl.tau_i = TauIMode::kFixedPoint;
   ctrl.tau_i_iterations = 12;  // converged: the map contracts by ~1e-3
@@ -288,11 +293,7 @@ TEST_P(ClosedLoopTest, PreviousRatesOffByTheTauIDifference) {
   const LoopCase& c = GetParam();
   const Array a = Pyramid();
   const SpacecraftModel<4> m(a, Params(c.inertia));
-  LawOptions o;
-  o.law = c.law;
-  o.index = c.index;
-  o.rho = 0.1;
-  const auto law = MakeSteeringLaw<4>(o);
+  const auto law = LoopLaw(c);
   RateControlOptions ctrl;  // tau_i = previous
   ClosedLoopWorkspace<4> ws;
   ClosedLoopEvaluation<4> e;

@@ -1,17 +1,7 @@
 """Fig. 2 of the paper from DIR/series.csv: V1-V5 over t (run by `cmglab run`)."""
-import csv
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+from plot_common import plt, read
 
 
 def main(out):

@@ -11,10 +11,7 @@ threshold with its bootstrap confidence interval.
 import csv
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
+from plot_common import plt, split
 
 
 def main(out, cases, threshold):
@@ -60,4 +57,4 @@ def main(out, cases, threshold):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], [c for c in sys.argv[2].split(",") if c], sys.argv[3])
+    main(sys.argv[1], split(sys.argv[2]), sys.argv[3])

@@ -12,20 +12,7 @@ import csv
 import os
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
-
-
-def split(s):
-    return [c for c in s.split(",") if c]
+from plot_common import overlay, plt, read, save, split
 
 
 def label(case):
@@ -50,31 +37,14 @@ def paper_figure(out, initial, cases, name, title):
             ax.grid(True, alpha=0.3)
     axes[-1][0].set_xlabel("t [s]")
     axes[-1][1].set_xlabel("t [s]")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(f"{out}/{name}", dpi=100)
-    plt.close(fig)
+    save(fig, f"{out}/{name}", title)
 
 
 def all_cases(out, initial, cases):
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(11, 8), sharex=True)
-    for i, case in enumerate(cases):
-        d = read(f"{out}/series_{initial}_{case}.csv")
-        style = ["-", "--", "-.", ":"][(i // 10) % 4]
-        ax1.plot(d["t"], d["condition_number"], style, linewidth=0.7, label=case)
-        ax2.plot(d["t"], d["rate_norm"], style, linewidth=0.7, label=case)
-    ax1.set_yscale("log")
-    ax1.set_ylabel("condition number")
-    ax2.set_yscale("log")
-    ax2.set_ylabel("|gimbal rate| [rad/s]")
-    ax2.set_xlabel("t [s]")
-    for ax in (ax1, ax2):
-        ax.grid(True, alpha=0.3)
-    ax1.legend(fontsize=7, ncol=4)
-    fig.suptitle(f"Spacecraft control from {initial}: all cases")
-    fig.tight_layout()
-    fig.savefig(f"{out}/fig_all_{initial}.png", dpi=100)
-    plt.close(fig)
+    overlay(f"{out}/fig_all_{initial}.png",
+            [(c, read(f"{out}/series_{initial}_{c}.csv")) for c in cases],
+            ("condition_number", "condition number"), ("rate_norm", "|gimbal rate| [rad/s]"),
+            f"Spacecraft control from {initial}: all cases")
 
 
 def tracking(out, initial, case):
@@ -87,10 +57,8 @@ def tracking(out, initial, case):
         ax.grid(True, alpha=0.3)
         ax.legend(fontsize=7, loc="upper right")
     axes[-1].set_xlabel("t [s]")
-    fig.suptitle(f"Rate tracking from {initial} ({case}; the same for every torque-exact law)")
-    fig.tight_layout()
-    fig.savefig(f"{out}/fig_tracking_{initial}.png", dpi=100)
-    plt.close(fig)
+    save(fig, f"{out}/fig_tracking_{initial}.png",
+         f"Rate tracking from {initial} ({case}; the same for every torque-exact law)")
 
 
 def rho_sweep(out):
@@ -123,10 +91,7 @@ def rho_sweep(out):
     ax1.set_ylabel("time-mean condition number (* chosen)")
     ax2.set_ylabel("max |gimbal rate| [rad/s]")
     ax2.legend(fontsize=6, ncol=2)
-    fig.suptitle("rho sweep of eq. (7)")
-    fig.tight_layout()
-    fig.savefig(f"{out}/rho_sweep.png", dpi=100)
-    plt.close(fig)
+    save(fig, f"{out}/rho_sweep.png", "rho sweep of eq. (7)")
 
 
 if __name__ == "__main__":

@@ -2,19 +2,9 @@
 
 Arguments: DIR fig3_cases fig4_cases all_cases (comma-separated case names).
 """
-import csv
 import sys
 
-import matplotlib
-
-matplotlib.use("Agg")
-import matplotlib.pyplot as plt  # noqa: E402
-
-
-def read(path):
-    with open(path) as f:
-        rows = list(csv.DictReader(f))
-    return {k: [float(r[k]) for r in rows] for k in rows[0]}
+from plot_common import overlay, plt, read, save, split
 
 
 def panel_figure(out, cases, name, title):
@@ -32,43 +22,13 @@ def panel_figure(out, cases, name, title):
             ax.grid(True, alpha=0.3)
     axes[-1][0].set_xlabel("t [s]")
     axes[-1][1].set_xlabel("t [s]")
-    fig.suptitle(title)
-    fig.tight_layout()
-    fig.savefig(f"{out}/{name}", dpi=100)
-    plt.close(fig)
+    save(fig, f"{out}/{name}", title)
 
 
 def comparison(out, cases):
-    fig, (ax1, ax2) = plt.subplots(2, 1, figsize=(11, 8), sharex=True)
-    for i, case in enumerate(cases):
-        d = read(f"{out}/series_{case}.csv")
-        style = ["-", "--", "-.", ":"][(i // 10) % 4]
-        ax1.plot(d["t"], d["torque_error"], style, linewidth=0.7, label=case)
-        ax2.plot(d["t"], d["condition_number"], style, linewidth=0.7, label=case)
-    ax1.set_yscale("log")
-    ax1.set_ylabel("torque error")
-    ax2.set_yscale("log")
-    ax2.set_ylabel("condition number")
-    ax2.set_xlabel("t [s]")
-    for ax in (ax1, ax2):
-        ax.grid(True, alpha=0.3)
-    ax1.legend(fontsize=7, ncol=4)
-    fig.suptitle("Torque generation: all cases")
-    fig.tight_layout()
-    fig.savefig(f"{out}/fig_all_cases.png", dpi=100)
-    plt.close(fig)
-
-
-def split(s):
-    return [c for c in s.split(",") if c]
-
-
-if __name__ == "__main__":
-    out, fig3, fig4, everything = sys.argv[1], split(sys.argv[2]), split(sys.argv[3]), split(sys.argv[4])
-    panel_figure(out, fig3, "fig3_torque_generation.png", "Fig. 3: torque error and condition number")
-    panel_figure(out, fig4, "fig4_limited.png", "Fig. 4: limited indices (eq. 22, Th = 0.1)")
-    if everything:
-        comparison(out, everything)
+    overlay(f"{out}/fig_all_cases.png", [(c, read(f"{out}/series_{c}.csv")) for c in cases],
+            ("torque_error", "torque error"), ("condition_number", "condition number"),
+            "Torque generation: all cases")
 
 
 def backends_figure(out, cases):
@@ -101,11 +61,14 @@ def backends_figure(out, cases):
         axes[row][0].legend(fontsize=7)
     axes[-1][0].set_xlabel("t [s]")
     axes[-1][1].set_xlabel("t [s]")
-    fig.suptitle("Analytic eq. (7) vs eq. (8) solved by each back-end (problem full, exact Hessian)")
-    fig.tight_layout()
-    fig.savefig(f"{out}/fig_backends.png", dpi=100)
-    plt.close(fig)
+    save(fig, f"{out}/fig_backends.png",
+         "Analytic eq. (7) vs eq. (8) solved by each back-end (problem full, exact Hessian)")
 
 
 if __name__ == "__main__":
-    backends_figure(sys.argv[1], split(sys.argv[4]))
+    out, fig3, fig4, everything = sys.argv[1], split(sys.argv[2]), split(sys.argv[3]), split(sys.argv[4])
+    panel_figure(out, fig3, "fig3_torque_generation.png", "Fig. 3: torque error and condition number")
+    panel_figure(out, fig4, "fig4_limited.png", "Fig. 4: limited indices (eq. 22, Th = 0.1)")
+    if everything:
+        comparison(out, everything)
+    backends_figure(out, everything)
