@@ -29,6 +29,7 @@ cmglab_add_test(small_cholesky_test small_cholesky_test.cpp)
 cmglab_add_test(symmetric_eigen3_test symmetric_eigen3_test.cpp)
 # SinCos4 against quadruple precision (libquadmath, part of GCC's runtime).
 cmglab_add_test(sincos4_test sincos4_test.cpp LIBS quadmath)
+cmglab_add_test(half_plane_angle_test half_plane_angle_test.cpp LIBS quadmath)
 # No NaN in any index or law output at 10⁵ random and constructed singular states.
 cmglab_add_test(no_nan_test no_nan_test.cpp)
 cmglab_add_test(experiment_config_test experiment_config_test.cpp LIBS cmglab_experiments)

@@ -12,6 +12,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cmglab/half_plane_angle.hpp"
 #include "cmglab/symmetric_eigen3.hpp"
 
 namespace cmglab {
@@ -183,26 +184,28 @@ SingularityInfo<N> ClassifySingularity(const ArrayModel<N>& model, const VecN<N>
                               : sigma1 / info.sigma3;
   // Projection onto the singular state with singular direction u
   // (docs/singularity.md#near-singular-states): turning gimbal i by δ_i = atan(uᵀf_i / uᵀh_i) makes
-  // uᵀf_i = 0 with uᵀh_i keeping its sign. cos δ_i and sin δ_i are (s b_i, s a_i)/√(a_i² + b_i²),
-  // s = sign b_i, and the turned f_i is cos δ_i f_i − sin δ_i h_i (angle addition), so only δ_i
-  // itself needs a transcendental call.
+  // uᵀf_i = 0 with uᵀh_i keeping its sign. With s = sign b_i and ρ_i = √(a_i² + b_i²), cos δ_i and
+  // sin δ_i are (s b_i, s a_i)/ρ_i, the turned f_i is cos δ_i f_i − sin δ_i h_i (angle addition),
+  // and δ_i itself is the right-half-plane angle of (s b_i, s a_i), all gimbals at once
+  // (half_plane_angle.hpp: no libm call).
   Mat3N<N> F = k.F;
   info.classified_gamma = gamma;
   info.p_diagonal = b;
   info.neighbour_distance = 0;
   if (!info.singular) {
+    using ArrayN = Eigen::Array<double, N, 1>;
+    const ArrayN s = (b.array() < 0).select(ArrayN::Constant(n, -1.0), ArrayN::Ones(n));
+    const ArrayN sa = s * a.array(), sb = s * b.array();
+    const ArrayN rho = (sa.square() + sb.square()).sqrt();  // |a_i|, |b_i| ≤ 1: no overflow
+    const ArrayN delta = HalfPlaneAngle(sb, sa, rho);       // 0 where ρ_i = 0
     for (int i = 0; i < n; ++i) {
-      const double s = b[i] < 0 ? -1.0 : 1.0;
-      const double sa = s * a[i], sb = s * b[i];
-      const double rho = std::sqrt(sa * sa + sb * sb);  // |a_i|, |b_i| ≤ 1: no overflow
-      if (rho == 0) continue;                           // δ_i = atan2(0, 0) = 0
-      const double d = std::atan2(sa, sb);
-      const double c = sb / rho, sn = sa / rho;
+      if (rho[i] == 0) continue;  // δ_i = 0: gimbal i is left as it is
+      const double c = sb[i] / rho[i], sn = sa[i] / rho[i];
       F.col(i) = c * k.F.col(i) - sn * k.H.col(i);
-      info.p_diagonal[i] = s * rho;  // c b_i + sn a_i
-      info.classified_gamma[i] = gamma[i] + d;
-      info.neighbour_distance = std::max(info.neighbour_distance, std::abs(d));
+      info.p_diagonal[i] = s[i] * rho[i];  // c b_i + sn a_i
     }
+    info.classified_gamma.array() += delta;
+    info.neighbour_distance = delta.abs().maxCoeff();
   }
   const bool rank2 = InertiaOfQ<N>(F, info.p_diagonal, u, &info);
   info.from_neighbour = !info.singular && info.condition_number > options.near_singular_condition;
