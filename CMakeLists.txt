@@ -15,6 +15,10 @@ option(CMGLAB_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CMGLAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CMGLAB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CMGLAB_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (Clang; implies CMGLAB_SANITIZE)" OFF)
+# Compile options of the test programs only (tests/, after the build type's flags, so "-O0;-g0"
+# wins over -O1 -g1). tests/run.sh's sanitizer pass uses it: the libraries stay at -O1, while the
+# test files, mostly gtest and Eigen template instantiation, build ~3x faster at -O0.
+set(CMGLAB_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options added to the test programs only")
 option(CMGLAB_BUILD_PYTHON "Build the Python module cmglab (python/; skipped if pybind11 is missing)" ON)
 option(CMGLAB_REQUIRE_PYTHON "Fail the configuration if the Python module cannot be built" OFF)
 
@@ -23,8 +27,9 @@ if(CMGLAB_BUILD_FUZZERS)
     message(FATAL_ERROR "CMGLAB_BUILD_FUZZERS needs Clang: -DCMAKE_CXX_COMPILER=clang++-14")
   endif()
   set(CMGLAB_SANITIZE ON)
-  # Coverage feedback for libFuzzer in every target; the harnesses link -fsanitize=fuzzer.
-  add_compile_options(-fsanitize=fuzzer-no-link)
+  # Coverage feedback for libFuzzer (-fsanitize=fuzzer-no-link) goes only into the code the
+  # harnesses run (the targets of lib/, solvers/, experiments/, below, and tests/fuzz), not into
+  # the test programs, which would only compile more slowly.
 endif()
 if(CMGLAB_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
@@ -38,6 +43,17 @@ include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR, … (install rules: cmake/c
 add_subdirectory(lib)
 add_subdirectory(solvers)
 add_subdirectory(experiments)
+if(CMGLAB_BUILD_FUZZERS)
+  foreach(dir lib solvers experiments)
+    get_property(targets DIRECTORY ${dir} PROPERTY BUILDSYSTEM_TARGETS)
+    foreach(t IN LISTS targets)
+      get_target_property(type ${t} TYPE)
+      if(type MATCHES "^(STATIC_LIBRARY|SHARED_LIBRARY|OBJECT_LIBRARY|MODULE_LIBRARY|EXECUTABLE)$")
+        target_compile_options(${t} PRIVATE -fsanitize=fuzzer-no-link)
+      endif()
+    endforeach()
+  endforeach()
+endif()
 # cmake --install: headers, libraries, the program, the CMake package cmglab::
 include(cmake/cmglab_install.cmake)
 

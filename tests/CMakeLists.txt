@@ -6,6 +6,9 @@
 # Each test links cmglab::core and GTest::gtest_main and can include "test_util.hpp".
 find_package(GTest REQUIRED)
 include(GoogleTest)
+# The test programs' own options (CMGLAB_TEST_COMPILE_OPTIONS, root CMakeLists.txt; -O0 in the
+# sanitizer pass of tests/run.sh).
+add_compile_options(${CMGLAB_TEST_COMPILE_OPTIONS})
 
 function(cmglab_add_test name)
   cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})

@@ -1,9 +1,11 @@
-# libFuzzer harnesses (-DCMGLAB_BUILD_FUZZERS=ON with Clang; every target is then compiled with
-# -fsanitize=fuzzer-no-link for coverage feedback, plus ASan + UBSan). Run: bash tests/fuzz/run.sh
+# libFuzzer harnesses (-DCMGLAB_BUILD_FUZZERS=ON with Clang; the libraries and these harnesses are
+# then compiled with -fsanitize=fuzzer-no-link for coverage feedback, everything with ASan + UBSan).
+# Run: bash tests/fuzz/run.sh
 # Each harness is a few lines around its contract (<harness>_contract.cpp, contracts.hpp), which
 # tests/fuzz_regression_test.cpp replays in the normal suite.
 function(cmglab_add_fuzzer name)
   add_executable(${name} ${ARGN})
+  target_compile_options(${name} PRIVATE -fsanitize=fuzzer-no-link)
   target_link_options(${name} PRIVATE -fsanitize=fuzzer)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 endfunction()
