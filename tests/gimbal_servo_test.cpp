@@ -139,19 +139,41 @@ TEST(GimbalServo, NonFiniteAndLargeCommandsAreHeldClippedAndCounted) {
 
 // ---- closed loop -----------------------------------------------------------------------
 
-SpacecraftRunStats RunLoop(const LawOptions& lo, double dt, double duration, double tau,
-                           double ratio = 0.5, double rate_limit = 0) {
+struct LoopSetting {
+  double tau = 0.05;      // s, servo time constant
+  double ratio = 0.5;     // max_step_ratio
+  double rate_limit = 0;  // rad/s
+  double tolerance = 0;   // step_tolerance (0: fixed substeps)
+  GimbalServoMode mode = GimbalServoMode::kFirstOrder;
+  GammaDdotMode gamma_ddot = GammaDdotMode::kPrevious;  // ideal mode only
+  VecN<4> gamma0 = I1();
+};
+
+SpacecraftRunStats RunLoop(const LawOptions& lo, double dt, double duration,
+                           const LoopSetting& ls) {
   const SpacecraftModel<4> m = Model();
   const auto law = MakeSteeringLaw<4>(lo);
   SpacecraftRunOptions o;
   o.dt = dt;
   o.duration = duration;
   o.record = false;
-  o.servo.mode = GimbalServoMode::kFirstOrder;
-  o.servo.time_constant = tau;
-  o.servo.max_step_ratio = ratio;
-  o.servo.rate_limit = rate_limit;
-  return RunRateControl<4>(*law, m, I1(), Vec3(0.01, 0.05, -0.01), o).stats;
+  o.servo.mode = ls.mode;
+  o.servo.time_constant = ls.tau;
+  o.servo.max_step_ratio = ls.ratio;
+  o.servo.rate_limit = ls.rate_limit;
+  o.servo.step_tolerance = ls.tolerance;
+  o.control.gamma_ddot = ls.gamma_ddot;
+  return RunRateControl<4>(*law, m, ls.gamma0, Vec3(0.01, 0.05, -0.01), o).stats;
+}
+
+// Fixed substeps (no error control), first-order servo.
+SpacecraftRunStats RunLoop(const LawOptions& lo, double dt, double duration, double tau,
+                           double ratio = 0.5, double rate_limit = 0) {
+  LoopSetting ls;
+  ls.tau = tau;
+  ls.ratio = ratio;
+  ls.rate_limit = rate_limit;
+  return RunLoop(lo, dt, duration, ls);
 }
 
 LawOptions Law(const std::string& law, IndexId index = IndexId::kV3, double rho = 1.0) {
@@ -185,14 +207,47 @@ TEST(ServoLoop, MomentumConservedOver200sForEveryLaw) {
   }
 }
 
-TEST(ServoLoop, MomentumDriftConvergesAtRk4Order) {
-  // lee-V3 from I1 for 20 s, τ_s = 50 ms, dt = 50, 25, 12.5, 6.25 ms; slope of log drift vs
-  // log dt by least squares.
+// The committed experiment's setting (experiments/spacecraft_servo.toml): τ_s = 5 ms, dt = 0.1 s,
+// 2 rad/s per gimbal, from I2 through the first singular pass (t ≈ 73.5 s). These laws ask for
+// rates far beyond the limit there; the command is clipped (counted) and switches sign as the
+// state crosses the singular surface. Fixed substeps of 2.5 ms do not resolve those switches
+// (drift 1.9e-4 for pinv); the error-controlled substeps do.
+TEST(ServoLoop, ExperimentSettingConservesMomentumThroughSingularPasses) {
+  LoopSetting ls;
+  ls.tau = 0.005;
+  ls.rate_limit = 2.0;
+  ls.gamma0 = VecN<4>(10, 55, 45, -10) * (std::numbers::pi / 180);
+  const std::pair<std::string, LawOptions> laws[] = {{"pinv", Law("pinv")},
+                                                     {"lee-V4", Law("lee", IndexId::kV4, 0.001)}};
+  for (const auto& [name, lo] : laws) {
+    ls.tolerance = GimbalServoOptions{}.step_tolerance;
+    const SpacecraftRunStats st = RunLoop(lo, 0.1, 75, ls);
+    Report("adaptive_drift_I2_" + name, st.momentum_drift);
+    Report("adaptive_substeps_I2_" + name, st.rk4_substeps);
+    EXPECT_LE(st.momentum_drift, 1e-9) << name;
+    EXPECT_GT(st.saturated_steps, 0) << name;  // the limit was hit and counted
+    EXPECT_LE(st.max_rate_norm, 4.0 + 1e-9) << name;
+    if (name == "pinv") {
+      ls.tolerance = 0;  // the old fixed substeps
+      const SpacecraftRunStats fixed = RunLoop(lo, 0.1, 75, ls);
+      Report("fixed_drift_I2_pinv", fixed.momentum_drift);
+      EXPECT_GT(fixed.momentum_drift, 1e-6);
+      EXPECT_EQ(fixed.substeps, 40);
+    }
+  }
+}
+
+// Least-squares slope of log drift against log dt for lee-V3 from I1 over 20 s, τ_s = 50 ms, one
+// fixed RK4 substep per dt = 50, 25, 12.5, 6.25 ms.
+double DriftOrder(GimbalServoMode mode) {
   std::vector<double> x, y;
   for (double dt : {0.05, 0.025, 0.0125, 0.00625}) {
-    const double d = RunLoop(Law("lee", IndexId::kV3, 0.1), dt, 20, 0.05, 1.0).momentum_drift;
-    Report("drift_dt_" + std::to_string(dt), d);
-    ASSERT_GT(d, 1e-14) << "drift at the rounding floor: the slope would be meaningless";
+    LoopSetting ls;
+    ls.ratio = 1.0;
+    ls.mode = mode;
+    const double d = RunLoop(Law("lee", IndexId::kV3, 0.1), dt, 20, ls).momentum_drift;
+    Report("drift_" + ToString(mode) + "_dt_" + std::to_string(dt), d);
+    EXPECT_GT(d, 1e-14) << "drift at the rounding floor: the slope would be meaningless";
     x.push_back(std::log(dt));
     y.push_back(std::log(d));
   }
@@ -202,22 +257,76 @@ TEST(ServoLoop, MomentumDriftConvergesAtRk4Order) {
     sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
   }
   const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  Report("drift_order", slope);
+  Report("drift_order_" + ToString(mode), slope);
+  return slope;
+}
+
+TEST(ServoLoop, MomentumDriftConvergesAtRk4Order) {
+  const double slope = DriftOrder(GimbalServoMode::kFirstOrder);
   EXPECT_GT(slope, 3.5);
   EXPECT_LT(slope, 5.0);
 }
 
-TEST(ServoLoop, NoNaNFromDt1e4To0p1) {
-  // The default τ_s = 5 ms: dt = 0.1 runs 40 substeps, dt = 1e-4 one. lee-V1 (the law whose
-  // rates the issue saw blow up) and pinv.
-  for (double dt : {1e-4, 1e-3, 1e-2, 0.1}) {
-    for (const auto& lo : {Law("lee", IndexId::kV1, 1.0), Law("pinv")}) {
-      const double duration = std::max(200 * dt, 2.0);
-      const SpacecraftRunStats st = RunLoop(lo, dt, std::min(duration, 20.0), 0.005);
-      EXPECT_TRUE(std::isfinite(st.momentum_drift) && st.final_omega.allFinite() &&
-                  st.final_gamma.allFinite() && std::isfinite(st.max_rate_norm))
-          << lo.law << " dt " << dt;
-      Report("momentum_drift_" + lo.law + "_dt_" + std::to_string(dt), st.momentum_drift);
+// The PI servo (motor torque as output, body and gimbal equations solved together) in the closed
+// loop: conserved to 1e-9 over 200 s (pinv, lee-V1, lee-V3, gsr; error-controlled substeps: with
+// one fixed 5 ms substep its start transient leaves 1.9e-9), with the drift at RK4's order.
+TEST(ServoLoop, PiServoConservesMomentumOver200s) {
+  for (const auto& [name, lo] : EveryLaw()) {
+    if (name != "pinv" && name != "lee-V1" && name != "lee-V3" && name != "gsr") continue;
+    LoopSetting ls;
+    ls.mode = GimbalServoMode::kPi;
+    ls.tolerance = GimbalServoOptions{}.step_tolerance;  // error-controlled substeps
+    const SpacecraftRunStats st = RunLoop(lo, 0.005, 200, ls);
+    Report("pi_momentum_drift_200s_" + name, st.momentum_drift);
+    EXPECT_LE(st.momentum_drift, 1e-9) << name;
+    EXPECT_GT(st.max_rate_norm, 0.05) << name;  // the gimbals did move
+    EXPECT_EQ(st.saturated_steps, 0) << name;
+  }
+}
+
+TEST(ServoLoop, PiServoDriftConvergesAtRk4Order) {
+  const double slope = DriftOrder(GimbalServoMode::kPi);
+  EXPECT_GT(slope, 3.5);
+  EXPECT_LT(slope, 5.0);
+}
+
+TEST(ServoLoop, NoNaNFromDt1e4To0p1InEveryMode) {
+  // The default τ_s = 5 ms, error-controlled substeps; ideal mode with either γ̈ treatment
+  // ("previous" only where the experiment accepts it, dt ≥ 0.05 s).
+  // lee-V1 (the law whose rates the issue saw blow up) and pinv.
+  struct Mode {
+    GimbalServoMode servo;
+    GammaDdotMode gamma_ddot;
+  };
+  const Mode modes[] = {{GimbalServoMode::kIdeal, GammaDdotMode::kPrevious},
+                        {GimbalServoMode::kIdeal, GammaDdotMode::kNeglect},
+                        {GimbalServoMode::kFirstOrder, GammaDdotMode::kPrevious},
+                        {GimbalServoMode::kPi, GammaDdotMode::kPrevious}};
+  for (const Mode& mode : modes) {
+    for (double dt : {1e-4, 1e-3, 1e-2, 0.1}) {
+      // Ideal "previous" diverges below dt = 0.05 s (the experiment refuses it there).
+      if (mode.servo == GimbalServoMode::kIdeal && mode.gamma_ddot == GammaDdotMode::kPrevious &&
+          dt < 0.05)
+        continue;
+      for (const auto& lo : {Law("lee", IndexId::kV1, 1.0), Law("pinv")}) {
+        LoopSetting ls;
+        ls.tau = 0.005;
+        ls.tolerance = 1e-12;
+        ls.mode = mode.servo;
+        ls.gamma_ddot = mode.gamma_ddot;
+        const std::string what = ToString(mode.servo) + "/" + ToString(mode.gamma_ddot) + " " +
+                                 lo.law + " dt " + std::to_string(dt);
+        SpacecraftRunStats st;
+        try {
+          st = RunLoop(lo, dt, std::min(std::max(200 * dt, 2.0), 20.0), ls);
+        } catch (const std::exception& e) {
+          FAIL() << what << ": " << e.what();
+        }
+        EXPECT_TRUE(std::isfinite(st.momentum_drift) && st.final_omega.allFinite() &&
+                    st.final_gamma.allFinite() && std::isfinite(st.max_rate_norm))
+            << what;
+        Report("momentum_drift_" + what, st.momentum_drift);
+      }
     }
   }
 }

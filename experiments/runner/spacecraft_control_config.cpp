@@ -13,6 +13,7 @@ namespace cmglab::spacecraft_control {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180;
+constexpr double kPreviousMinDt = 0.05;  // s, gamma_ddot = "previous" below it: a config error
 
 bool ValidName(const std::string& s) {
   if (s.empty()) return false;
@@ -22,7 +23,7 @@ bool ValidName(const std::string& s) {
 }
 
 // [spacecraft] gimbal_servo, servo_time_constant, servo_integral_gain, gimbal_rate_limit,
-// gimbal_accel_limit, servo_max_step_ratio (cmglab/dynamics/gimbal_servo.hpp).
+// gimbal_accel_limit, servo_max_step_ratio, servo_step_tolerance (cmglab/dynamics/gimbal_servo.hpp).
 void ReadServo(const ConfigTable& sc, InertiaModel inertia, GimbalServoOptions* o) {
   try {
     o->mode = GimbalServoModeFromString(sc.String("gimbal_servo", "ideal"));
@@ -34,6 +35,7 @@ void ReadServo(const ConfigTable& sc, InertiaModel inertia, GimbalServoOptions* 
   o->rate_limit = sc.Number("gimbal_rate_limit", 0.0, Range::NonNegative());
   o->accel_limit = sc.Number("gimbal_accel_limit", 0.0, Range::NonNegative());
   o->max_step_ratio = sc.Number("servo_max_step_ratio", 0.5, Range{0, 2.5, true, false});
+  o->step_tolerance = sc.Number("servo_step_tolerance", 1e-12, Range::Closed(0, 1e-3));
   if (o->mode != GimbalServoMode::kIdeal && inertia != InertiaModel::kConsistent)
     sc.Fail("gimbal_servo", "\"" + ToString(o->mode) +
                                 "\" needs inertia_model = \"consistent\" (with the paper's "
@@ -113,6 +115,12 @@ void ReadSimulation(const ConfigTable& root, Settings& s, double* quick_duration
   s.run.dt = sim.Number("dt", 0.1, Range::Positive());
   s.run.duration = sim.Number("duration", 200.0, Range::Positive());
   *quick_duration = sim.Number("quick_duration", 20.0, Range::Positive());
+  // gamma_ddot = "previous" (ideal mode): its finite difference feeds back through tau_i with a
+  // gain ~ 1/dt and diverges at small dt (docs/spacecraft.md#gimbal-acceleration).
+  if (s.run.servo.mode == GimbalServoMode::kIdeal &&
+      s.run.control.gamma_ddot == GammaDdotMode::kPrevious && s.run.dt < kPreviousMinDt)
+    sim.Fail("dt", "gamma_ddot = \"previous\" is unstable below dt = 0.05 s; use gamma_ddot = "
+                   "\"neglect\" or an exact gamma_ddot with gimbal_servo = \"first_order\"");
   s.sample_every = sim.Number("sample_every", s.run.dt, Range::Positive());
   s.sample_stride = std::max(1L, std::lround(s.sample_every / s.run.dt));
   if (s.run.duration / s.run.dt > 1e7) sim.Fail("dt", "gives more than 1e7 steps");

@@ -32,9 +32,14 @@ std::string ServoNote(const Settings& s) {
     << "; gimbal rate limit " << (o.rate_limit > 0 ? FormatNumber(o.rate_limit) + " rad/s" : "off")
     << ", acceleration limit "
     << (o.accel_limit > 0 ? FormatNumber(o.accel_limit) + " rad/s^2" : "off") << ". RK4 on "
-    << "(omega, gamma, rate) with " << ServoSubsteps(o, s.run.dt)
-    << " substep(s) per dt (h <= " << o.max_step_ratio
-    << " x time constant); controller and law at every stage. The "
+    << "(omega, gamma, rate) in substeps h <= " << o.max_step_ratio << " x time constant, "
+    << (o.step_tolerance > 0
+            ? "chosen by step-doubling error control (local error <= " +
+                  FormatNumber(o.step_tolerance) +
+                  " x the momentum scale; substeps = the most in one dt, rk4_substeps the total, "
+                  "unresolved_substeps those kept at the smallest substep above the tolerance)"
+            : std::to_string(ServoSubsteps(o, s.run.dt)) + " fixed substep(s) per dt")
+    << "; controller and law at every stage. The "
     << "controller's tau_i uses the rate states (explicit: the tau_i and gamma_ddot keys do not "
     << "apply); its gamma_ddot term is left to feedback, exact in the plant. rate and rate_norm "
     << "are the plant's gimbal rates; saturated_steps counts substeps with a clipped or "
@@ -80,6 +85,8 @@ std::vector<std::string> SummaryCells(const Settings& s, const Ran& r, double dr
     cells.push_back(FormatNumber(s.run.servo.time_constant));
     cells.push_back(std::to_string(st.substeps));
     cells.push_back(std::to_string(st.saturated_steps));
+    for (long v : {st.rk4_substeps, st.rejected_substeps, st.unresolved_substeps})
+      cells.push_back(std::to_string(v));
   }
   return cells;
 }
@@ -122,7 +129,8 @@ std::vector<std::string> SummaryHeader(const Settings& s) {
                                          "law_evaluations"};
   // Servo mode only (the paper's idealised mode keeps the table as it was).
   if (servo)
-    for (const char* h : {"gimbal_servo", "servo_time_constant", "substeps", "saturated_steps"})
+    for (const char* h : {"gimbal_servo", "servo_time_constant", "substeps", "saturated_steps",
+                          "rk4_substeps", "rejected_substeps", "unresolved_substeps"})
       sum_header.push_back(h);
   return sum_header;
 }

@@ -67,6 +67,8 @@ void ReadAttitude(const ConfigTable& t, CaseSpec* c) {
     t.Fail(t.Has("servo") ? "servo" : "rate_limit_mode", e.what());
   }
   c->plant.servo.time_constant = t.Number("servo_time_constant", 0.005, Range::Positive());
+  c->plant.servo.step_tolerance =
+      t.Number("servo_step_tolerance", 1e-12, Range::Closed(0, 1e-3));
   std::string error;
   if (!c->plant.IsValid(&error)) t.Fail("servo", error);
   AttitudeRunOptions& o = c->attitude;

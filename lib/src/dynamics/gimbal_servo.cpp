@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cctype>
 #include <cmath>
+#include <limits>
 #include <stdexcept>
 
 namespace cmglab {
@@ -44,6 +45,8 @@ bool GimbalServoOptions::IsValid(std::string* error) const {
     return fail("gimbal acceleration limit must be >= 0 and finite");
   if (!(max_step_ratio > 0) || !(max_step_ratio <= 2.5))
     return fail("servo max_step_ratio must be in (0, 2.5]");
+  if (!(step_tolerance >= 0) || !(step_tolerance <= 1e-3))
+    return fail("servo step_tolerance must be in [0, 1e-3]");
   return true;
 }
 
@@ -177,6 +180,22 @@ int ServoSubsteps(const GimbalServoOptions& o, double dt) {
   return std::max(1, static_cast<int>(std::ceil(dt / h_max * (1 - 1e-12))));
 }
 
+template <int N>
+double MomentumWeightedDifference(const SpacecraftModel<N>& m, const GimbalServoOptions& o,
+                                  const GimbalPlantState<N>& a, const GimbalPlantState<N>& b) {
+  const double J = m.params.J_T.cwiseAbs().rowwise().sum().maxCoeff();  // ‖J_T‖∞ ≥ ‖J_T‖₂
+  const double I_cg = m.params.I_cg;
+  double e = J * (a.omega - b.omega).norm();
+  e = std::max(e, m.wheel_momentum() * (a.gamma - b.gamma).norm());
+  e = std::max(e, I_cg * (a.rates - b.rates).norm());
+  e = std::max(e, I_cg / o.time_constant * (a.servo_integral - b.servo_integral).norm());
+  // std::max drops a NaN second argument: report non-finite states explicitly.
+  if (!a.omega.allFinite() || !a.gamma.allFinite() || !a.rates.allFinite() ||
+      !b.omega.allFinite() || !b.gamma.allFinite() || !b.rates.allFinite())
+    return std::numeric_limits<double>::quiet_NaN();
+  return e;
+}
+
 #define CMGLAB_INSTANTIATE_GIMBAL_SERVO(N)                                                      \
   template GimbalPlantState<N> MakeGimbalPlantState<N>(const Vec3&, const VecN<N>&,             \
                                                        const VecN<N>&);                         \
@@ -187,7 +206,10 @@ int ServoSubsteps(const GimbalServoOptions& o, double dt) {
   template void AdvanceGimbalPlant<N>(const GimbalPlantState<N>&, double,                       \
                                       const GimbalPlantRate<N>&, GimbalPlantState<N>*);         \
   template Vec3 TotalAngularMomentum<N>(const SpacecraftModel<N>&, const SpacecraftState<N>&,   \
-                                        const GimbalPlantState<N>&);
+                                        const GimbalPlantState<N>&);                            \
+  template double MomentumWeightedDifference<N>(                                                \
+      const SpacecraftModel<N>&, const GimbalServoOptions&, const GimbalPlantState<N>&,         \
+      const GimbalPlantState<N>&);
 
 CMGLAB_INSTANTIATE_GIMBAL_SERVO(4)
 CMGLAB_INSTANTIATE_GIMBAL_SERVO(kDynamic)

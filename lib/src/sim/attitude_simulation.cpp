@@ -7,6 +7,8 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "cmglab/dynamics/rk4_substeps.hpp"
+
 namespace cmglab {
 
 bool AttitudePlant::IsValid(std::string* error) const {
@@ -72,42 +74,80 @@ bool AttitudeRunOptions::IsValid(std::string* error) const {
   return control.IsValid(error);
 }
 
+namespace {
+
+// d/dt of (x, q): the servo plant's derivative with the command held and q̇ = ½ q ⊗ (0, ω).
+template <int N>
+struct AttitudeRate {
+  GimbalPlantRate<N> dx;
+  Eigen::Vector4d dq;
+};
+
+template <int N>
+struct AttitudeStepper {
+  const SpacecraftModel<N>& m;
+  const GimbalServoOptions& servo;
+  const VecN<N>& command;
+  SpacecraftState<N> ss;
+  AttitudeState<N> y;
+
+  void Derivative(const AttitudeState<N>& s, AttitudeRate<N>* k) {
+    ComputeSpacecraftState(m, s.x.gamma, &ss);
+    GimbalPlantDerivative(m, ss, servo, s.x, command, Vec3::Zero(), &k->dx);
+    const Eigen::Quaterniond w(0, s.x.omega[0], s.x.omega[1], s.x.omega[2]);
+    k->dq = 0.5 * (s.q * w).coeffs();
+  }
+  // One classical RK4 step of length h from s (stage 1 given); q normalised after it.
+  int Step(double h, const AttitudeState<N>& s, const AttitudeRate<N>& k1, AttitudeState<N>* out) {
+    AttitudeRate<N> k[4];
+    k[0] = k1;
+    const double c[4] = {0, 0.5 * h, 0.5 * h, h};
+    for (int i = 1; i < 4; ++i) {
+      AdvanceGimbalPlant(s.x, c[i], k[i - 1].dx, &y.x);
+      y.q.coeffs() = s.q.coeffs() + c[i] * k[i - 1].dq;
+      Derivative(y, &k[i]);
+    }
+    const Eigen::Vector4d q =
+        s.q.coeffs() + h / 6 * (k[0].dq + 2 * k[1].dq + 2 * k[2].dq + k[3].dq);
+    if (out != &s) out->x = s.x;
+    AdvanceGimbalPlant(out->x, h / 6, k[0].dx, &out->x);
+    AdvanceGimbalPlant(out->x, h / 3, k[1].dx, &out->x);
+    AdvanceGimbalPlant(out->x, h / 3, k[2].dx, &out->x);
+    AdvanceGimbalPlant(out->x, h / 6, k[3].dx, &out->x);
+    out->q.coeffs() = q;
+    out->q.normalize();
+    return k[0].dx.saturated + k[1].dx.saturated + k[2].dx.saturated + k[3].dx.saturated;
+  }
+};
+
+}  // namespace
+
 template <int N>
 int StepAttitude(const SpacecraftModel<N>& m, const GimbalServoOptions& servo,
-                 const VecN<N>& command, double dt, AttitudeState<N>* s) {
-  const int substeps = ServoSubsteps(servo, dt);
-  const double h = dt / substeps;
-  const Vec3 tau_e = Vec3::Zero();
-  SpacecraftState<N> ss;
-  GimbalPlantRate<N> k[4];
-  Eigen::Vector4d kq[4];
-  GimbalPlantState<N> x;
-  Eigen::Quaterniond q;
-  int saturated = 0;
-  for (int sub = 0; sub < substeps; ++sub) {
-    const double c[4] = {0, 0.5 * h, 0.5 * h, h};
-    for (int i = 0; i < 4; ++i) {
-      if (i == 0) {
-        x = s->x;
-        q = s->q;
-      } else {
-        AdvanceGimbalPlant(s->x, c[i], k[i - 1], &x);
-        q.coeffs() = s->q.coeffs() + c[i] * kq[i - 1];
-      }
-      ComputeSpacecraftState(m, x.gamma, &ss);
-      GimbalPlantDerivative(m, ss, servo, x, command, tau_e, &k[i]);
-      if (sub == 0 && i == 0) saturated = k[0].saturated;
-      // q̇ = ½ q ⊗ (0, ω).
-      const Eigen::Quaterniond w(0, x.omega[0], x.omega[1], x.omega[2]);
-      kq[i] = 0.5 * (q * w).coeffs();
-    }
-    AdvanceGimbalPlant(s->x, h / 6, k[0], &s->x);
-    AdvanceGimbalPlant(s->x, h / 3, k[1], &s->x);
-    AdvanceGimbalPlant(s->x, h / 3, k[2], &s->x);
-    AdvanceGimbalPlant(s->x, h / 6, k[3], &s->x);
-    s->q.coeffs() += h / 6 * (kq[0] + 2 * kq[1] + 2 * kq[2] + kq[3]);
-    s->q.normalize();
+                 const VecN<N>& command, double dt, AttitudeState<N>* s, Rk4SubstepStats* stats) {
+  AttitudeStepper<N> st{m, servo, command, {}, *s};
+  AttitudeRate<N> k1;
+  st.Derivative(*s, &k1);
+  const int saturated = k1.dx.saturated;
+  // Ideal servo: one RK4 step (no stiffness). Servo modes: substeps fixed or by error control
+  // relative to the momentum scale max(|L|, N h0) (dynamics/rk4_substeps.hpp).
+  Rk4SubstepOptions o{dt, 0.0};
+  double L_scale = 0;
+  if (servo.mode != GimbalServoMode::kIdeal) {
+    L_scale = std::max(TotalAngularMomentum(m, st.ss, s->x).norm(), m.size() * m.wheel_momentum());
+    o = {servo.max_step_ratio * servo.time_constant, servo.step_tolerance * L_scale};
   }
+  if (!(s->next_substep > 0)) s->next_substep = o.h_max;
+  Rk4SubstepStats local;
+  Rk4Interval<AttitudeState<N>, AttitudeRate<N>>(
+      o, 0.0, dt, k1, s, &s->next_substep, stats ? stats : &local,
+      [&](double, const AttitudeState<N>& y, AttitudeRate<N>* k) { st.Derivative(y, k); },
+      [&](double, double h, const AttitudeState<N>& y, const AttitudeRate<N>& d1,
+          AttitudeState<N>* out) { return st.Step(h, y, d1, out); },
+      [&](const AttitudeState<N>& a, const AttitudeState<N>& b) {
+        return std::max(MomentumWeightedDifference(m, servo, a.x, b.x),
+                        L_scale * (a.q.coeffs() - b.q.coeffs()).norm());
+      });
   return saturated;
 }
 
@@ -154,6 +194,7 @@ AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const Spacecraf
   const double L_scale = std::max(L0.norm(), n * h0);
   double sum_sq = 0, last_outside = 0;
   bool settled = false;
+  Rk4SubstepStats sub;
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0;; ++k) {
     const double t = k * o.dt;
@@ -200,7 +241,7 @@ AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const Spacecraf
       for (int i = 0; i < n; ++i) ser.rates.push_back(rates[i]);
     }
     // 4: RK4 over the step with the command held.
-    const int saturated = StepAttitude(model, servo, rates, o.dt, &s);
+    const int saturated = StepAttitude(model, servo, rates, o.dt, &s, &sub);
     st.rate_limited_steps += limited;
     st.servo_saturated_steps += saturated > 0;
     ComputeKinematics(model.array, s.x.gamma, &next);
@@ -215,6 +256,9 @@ AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const Spacecraf
   }
   st.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   st.steps = steps;
+  st.rk4_substeps = sub.substeps;
+  st.rejected_substeps = sub.rejected;
+  st.unresolved_substeps = sub.unresolved;
   st.rms_torque_error = steps ? std::sqrt(sum_sq / steps) : 0;
   st.settling_time = settled ? last_outside : -1;
   st.final_gamma = s.x.gamma;
@@ -224,7 +268,7 @@ AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const Spacecraf
 #define CMGLAB_INSTANTIATE_ATTITUDE(N)                                                        \
   template SpacecraftModel<N> MakeAttitudeModel<N>(const Array&, const AttitudePlant&);       \
   template int StepAttitude<N>(const SpacecraftModel<N>&, const GimbalServoOptions&,          \
-                               const VecN<N>&, double, AttitudeState<N>*);                    \
+                               const VecN<N>&, double, AttitudeState<N>*, Rk4SubstepStats*);  \
   template Vec3 InertialMomentum<N>(const SpacecraftModel<N>&, const AttitudeState<N>&);      \
   template AttitudeRunResult RunAttitudeManeuver<N>(                                          \
       const SteeringLaw<N>&, const SpacecraftModel<N>&, const AttitudePlant&, const VecN<N>&, \

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "cmglab/dynamics/rk4_substeps.hpp"
 #include "cmglab/sim/spacecraft_simulation.hpp"
 #include "rate_loop_stats.hpp"
 
@@ -79,9 +80,7 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
   SpacecraftRunStats& s = res.stats;
   SpacecraftSeries& ser = res.series;
   const long steps = std::lround(o.duration / o.dt);
-  const int sub = ServoSubsteps(o.servo, o.dt);
-  const double dt = o.dt, h = dt / sub, hw = m.wheel_momentum();
-  s.substeps = sub;
+  const double dt = o.dt, hw = m.wheel_momentum();
   if (o.record) {
     const size_t rows = steps + 1;
     ser.n = n;
@@ -104,6 +103,41 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
     if (stage.law_ran) x.rates = k1.command;
     ++s.law_evaluations;
   }
+  // Substeps: fixed, or by error control relative to the momentum scale (rk4_substeps.hpp).
+  ComputeSpacecraftState(m, x.gamma, &stage.ws.state);
+  const double L_scale = std::max(TotalAngularMomentum(m, stage.ws.state, x).norm(), n * hw);
+  const Rk4SubstepOptions so{o.servo.max_step_ratio * o.servo.time_constant,
+                             o.servo.step_tolerance * L_scale};
+  double h_next = so.h_max;
+  Rk4SubstepStats sub;
+  auto deriv = [&](double t, const GimbalPlantState<N>& y, GimbalPlantRate<N>* k) {
+    stage(t, y, k);
+    ++s.law_evaluations;
+  };
+  // One RK4 step from (t, y) with its first stage k1; returns the saturated stages.
+  auto step = [&](double t, double h, const GimbalPlantState<N>& y, const GimbalPlantRate<N>& d1,
+                  GimbalPlantState<N>* out) {
+    AdvanceGimbalPlant(y, 0.5 * h, d1, &xs);
+    stage(t + 0.5 * h, xs, &k2);
+    AdvanceGimbalPlant(y, 0.5 * h, k2, &xs);
+    stage(t + 0.5 * h, xs, &k3);
+    AdvanceGimbalPlant(y, h, k3, &xs);
+    stage(t + h, xs, &k4);
+    s.law_evaluations += 3;
+    // out = y + h/6 (k1 + 2 k2 + 2 k3 + k4)
+    out->omega =
+        y.omega + (h / 6) * (d1.omega_dot + 2 * k2.omega_dot + 2 * k3.omega_dot + k4.omega_dot);
+    out->gamma =
+        y.gamma + (h / 6) * (d1.gamma_dot + 2 * k2.gamma_dot + 2 * k3.gamma_dot + k4.gamma_dot);
+    out->rates =
+        y.rates + (h / 6) * (d1.rates_dot + 2 * k2.rates_dot + 2 * k3.rates_dot + k4.rates_dot);
+    out->servo_integral = y.servo_integral + (h / 6) * (d1.integral_dot + 2 * k2.integral_dot +
+                                                        2 * k3.integral_dot + k4.integral_dot);
+    return d1.saturated + k2.saturated + k3.saturated + k4.saturated;
+  };
+  auto difference = [&](const GimbalPlantState<N>& a, const GimbalPlantState<N>& b) {
+    return MomentumWeightedDifference(m, o.servo, a, b);
+  };
 
   internal::RateLoopStats stats;
   const auto start = std::chrono::steady_clock::now();
@@ -139,28 +173,18 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
     if (k == steps) break;
 
     stage.ws.steer.diagnostics = false;
-    for (int j = 0; j < sub; ++j) {
-      const double tj = t + j * h;
-      if (j > 0) stage(tj, x, &k1);
-      AdvanceGimbalPlant(x, 0.5 * h, k1, &xs);
-      stage(tj + 0.5 * h, xs, &k2);
-      AdvanceGimbalPlant(x, 0.5 * h, k2, &xs);
-      stage(tj + 0.5 * h, xs, &k3);
-      AdvanceGimbalPlant(x, h, k3, &xs);
-      stage(tj + h, xs, &k4);
-      s.law_evaluations += j > 0 ? 4 : 3;
-      s.saturated_steps += (k1.saturated + k2.saturated + k3.saturated + k4.saturated) > 0;
-      // x += h/6 (k1 + 2 k2 + 2 k3 + k4)
-      x.omega += (h / 6) * (k1.omega_dot + 2 * k2.omega_dot + 2 * k3.omega_dot + k4.omega_dot);
-      x.gamma += (h / 6) * (k1.gamma_dot + 2 * k2.gamma_dot + 2 * k3.gamma_dot + k4.gamma_dot);
-      x.rates += (h / 6) * (k1.rates_dot + 2 * k2.rates_dot + 2 * k3.rates_dot + k4.rates_dot);
-      x.servo_integral +=
-          (h / 6) * (k1.integral_dot + 2 * k2.integral_dot + 2 * k3.integral_dot + k4.integral_dot);
-    }
+    Rk4Interval<GimbalPlantState<N>, GimbalPlantRate<N>>(so, t, dt, k1, &x, &h_next, &sub, deriv,
+                                                         step, difference);
     if (!x.omega.allFinite() || !x.gamma.allFinite() || !x.rates.allFinite())
       throw std::runtime_error(
           "spacecraft run: state became non-finite at t = " + std::to_string(t + dt) + " s");
   }
+  s.substeps = std::max(1, sub.max_per_interval);
+  s.saturated_steps = sub.flagged;
+  s.rk4_substeps = sub.substeps;
+  s.rejected_substeps = sub.rejected;
+  s.unresolved_substeps = sub.unresolved;
+  s.min_substep = sub.substeps ? sub.min_step : 0.0;
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.steps = steps;
   const long rows = steps + 1;

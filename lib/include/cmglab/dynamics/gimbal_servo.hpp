@@ -31,6 +31,10 @@
 //
 // Stiffness: the servo pole is −1/τ_s; classical RK4 is stable on it for h < 2.78 τ_s.
 // ServoSubsteps() gives the number of RK4 substeps that keeps h ≤ max_step_ratio · τ_s.
+// Accuracy: near a singular pass a law's command changes on time scales far shorter than τ_s
+// (∂γ̇_c/∂γ ~ |u|/σ_3², and the rates it asks for grow like 1/σ_3), which a substep chosen from
+// τ_s alone does not resolve. With step_tolerance > 0 the substeps are chosen by error control
+// (dynamics/rk4_substeps.hpp) on MomentumWeightedDifference, relative to the momentum scale.
 //
 //   cmglab::SpacecraftModel<4> m(array, params);       // params.inertia = kConsistent
 //   cmglab::GimbalServoOptions so;                     // first order, τ_s = 5 ms
@@ -62,7 +66,11 @@ struct GimbalServoOptions {
   double rate_limit = 0;         // rad/s, |γ̇_c,i| ≤ rate_limit (0: off)
   double accel_limit = 0;        // rad/s², |γ̈_i| ≤ accel_limit (0: off)
   double max_step_ratio = 0.5;   // RK4 substep h ≤ max_step_ratio · τ_s (in (0, 2.5])
-  // time_constant > 0, limits ≥ 0, max_step_ratio in (0, 2.5], all finite.
+  // Local error bound of an RK4 substep (step doubling), relative to the momentum scale
+  // max(|L_0|, N I_wh Ω), in the norm of MomentumWeightedDifference; 0: fixed substeps.
+  double step_tolerance = 1e-12;
+  // time_constant > 0, limits ≥ 0, max_step_ratio in (0, 2.5], step_tolerance in [0, 1e-3],
+  // all finite.
   bool IsValid(std::string* error) const;
   double EffectiveIntegralGain() const;
 };
@@ -113,5 +121,12 @@ Vec3 TotalAngularMomentum(const SpacecraftModel<N>& m, const SpacecraftState<N>&
 
 // RK4 substeps per step dt: the smallest m with dt/m ≤ max_step_ratio · τ_s (1 for kIdeal).
 int ServoSubsteps(const GimbalServoOptions& o, double dt);
+
+// Size of the state difference a − b in N m s: the largest change of L each part can cause to
+// first order, max(‖J_T‖∞ ‖δω‖, I_wh Ω ‖δγ‖, I_cg ‖δγ̇‖, I_cg ‖δξ‖ / τ_s) (∂L/∂γ_i = I_wh Ω f_i
+// + O(I_c ω); ξ acts through u = I_cg K_I ξ over ~τ_s). NaN or ∞ if a state is not finite.
+template <int N>
+double MomentumWeightedDifference(const SpacecraftModel<N>& m, const GimbalServoOptions& o,
+                                  const GimbalPlantState<N>& a, const GimbalPlantState<N>& b);
 
 }  // namespace cmglab

@@ -34,6 +34,7 @@
 #include <vector>
 
 #include "cmglab/dynamics/gimbal_servo.hpp"
+#include "cmglab/dynamics/rk4_substeps.hpp"
 #include "cmglab/dynamics/quaternion_feedback.hpp"
 #include "cmglab/steering/law.hpp"
 
@@ -79,6 +80,7 @@ template <int N>
 struct AttitudeState {
   Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
   GimbalPlantState<N> x;
+  double next_substep = 0;  // s, the error-controlled substep carried between steps (0: h_max)
 };
 
 // One row per step k = 0…steps−1 (the values at t_k and the rates applied over [t_k, t_k+1]).
@@ -98,6 +100,9 @@ struct AttitudeRunStats {
   // Steps where the rate limit changed the law's rates (scaled, or clipped by the servo), and
   // where the servo saturated anything (command or acceleration) at the step's first stage.
   long rate_limited_steps = 0, servo_saturated_steps = 0, fallback_steps = 0;
+  // RK4 substeps kept, retried shorter, and kept at the smallest substep with the error above
+  // servo.step_tolerance (StepAttitude).
+  long rk4_substeps = 0, rejected_substeps = 0, unresolved_substeps = 0;
   // max_k |L_k − L_0| / max(|L_0|, N h0), L in inertial components (N h0: the momentum scale,
   // since L_0 = 0 for a start at rest with zero cluster momentum).
   double momentum_drift = 0;
@@ -113,11 +118,14 @@ struct AttitudeRunResult {
   AttitudeSeries series;
 };
 
-// One control step of length dt with the rate command held: RK4 in ServoSubsteps(servo, dt)
-// substeps; normalises q. Returns the servo's saturation count at the first stage.
+// One control step of length dt with the rate command held: one RK4 step (ideal servo), or RK4
+// substeps of at most max_step_ratio · τ_s, fixed (servo.step_tolerance = 0) or chosen by error
+// control (dynamics/rk4_substeps.hpp); normalises q after every substep. Adds the substep counts
+// to *stats if given. Returns the servo's saturation count at the first stage.
 template <int N>
 int StepAttitude(const SpacecraftModel<N>& model, const GimbalServoOptions& servo,
-                 const VecN<N>& command, double dt, AttitudeState<N>* s);
+                 const VecN<N>& command, double dt, AttitudeState<N>* s,
+                 Rk4SubstepStats* stats = nullptr);
 // Total angular momentum in inertial components, R(q) L.
 template <int N>
 Vec3 InertialMomentum(const SpacecraftModel<N>& model, const AttitudeState<N>& s);

@@ -15,7 +15,10 @@
 //    state. kNeglect: γ̈ = 0 in the controller and in the plant. kPrevious: over step k, γ̈ is held
 //    at the finite difference of the previous step's rates, (γ̇⁽⁴⁾_{k−1} − γ̇⁽¹⁾_{k−1}) / Δt (stage
 //    4 at t_k minus stage 1 at t_{k−1}), zero over the first step; the same value is used by the
-//    controller and the plant (so the closed loop is unaffected by it, only momentum is).
+//    controller and the plant (so the closed loop is unaffected by it, only momentum is). It feeds
+//    back through τ_i with a loop gain ~ I_cg ‖F⁺G‖ / (I_wh Ω Δt): unstable at small Δt (rates
+//    of 1e4 rad/s at Δt = 1e-3 s); the experiment refuses it below Δt = 0.05 s
+//    (docs/spacecraft.md#gimbal-acceleration). Exact γ̈: a servo mode.
 //  * τ_i depends on γ̇ itself (eq. 5): the controller is implicit in γ̇. kPrevious: the controller's
 //    τ_i uses the rates of the previous law evaluation (previous RK4 stage; before the first
 //    step, the rates computed with γ̇ = 0 in τ_i); the plant's τ_i uses the rates the law returns.
@@ -162,7 +165,14 @@ struct SpacecraftRunStats {
   // or acceleration limit or was not finite (held). Ideal mode: steps whose torque u was not
   // finite (the law was not called; the previous rates were held).
   long saturated_steps = 0;
-  int substeps = 1;  // RK4 substeps per dt (servo mode: ServoSubsteps)
+  // Servo mode: the most RK4 substeps kept in one dt (fixed substeps: ServoSubsteps); 1 in
+  // ideal mode.
+  int substeps = 1;
+  // Servo mode: RK4 substeps kept in the whole run, retried shorter by the error control, and kept
+  // at the smallest substep with the error above servo.step_tolerance (dynamics/rk4_substeps.hpp);
+  // the smallest kept substep (s).
+  long rk4_substeps = 0, rejected_substeps = 0, unresolved_substeps = 0;
+  double min_substep = 0;
   Eigen::VectorXd final_gamma;
   Vec3 final_omega = Vec3::Zero();
   double seconds = 0;  // wall time of the loop (not bit-reproducible)
