@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <vector>
 
 #include "case_name.hpp"
 #include "cmglab/dynamics/quaternion_feedback.hpp"
@@ -142,24 +143,43 @@ TEST(SteeringBenchmarks, RollFromZeroEveryAnalyticLawSettles) {
 
 // No external torque: total angular momentum (inertial components) is constant. With the ideal
 // servo and massless gimbals (WBH's plant) and with a first-order servo and gimbal inertia.
+bench::CaseSpec ServoRollCase(double step_tolerance) {
+  bench::CaseSpec c = RollCase(Eigen::Vector4d(90, 0, -90, 0));
+  c.plant.I_cg = 5, c.plant.I_ch = 8, c.plant.I_cf = 6;
+  c.plant.servo.mode = GimbalServoMode::kFirstOrder;
+  c.plant.servo.time_constant = 0.02;
+  c.plant.servo.step_tolerance = step_tolerance;
+  c.attitude.omega0 = Vec3(0.01, -0.02, 0.015);
+  return c;
+}
+
 TEST(SteeringBenchmarks, MomentumIsConservedOverAManoeuvre) {
-  for (const bool servo : {false, true}) {
-    bench::CaseSpec c = RollCase(Eigen::Vector4d(90, 0, -90, 0));
-    if (servo) {
-      c.plant.I_cg = 5, c.plant.I_ch = 8, c.plant.I_cf = 6;
-      c.plant.servo.mode = GimbalServoMode::kFirstOrder;
-      c.plant.servo.time_constant = 0.02;
-    }
-    c.attitude.omega0 = Vec3(0.01, -0.02, 0.015);
+  bench::CaseSpec ideal = RollCase(Eigen::Vector4d(90, 0, -90, 0));
+  ideal.attitude.omega0 = Vec3(0.01, -0.02, 0.015);
+  // First-order servo: substeps by error control (the default tolerance, 1e-12).
+  for (const bench::CaseSpec& c : {ideal, ServoRollCase(GimbalServoOptions{}.step_tolerance)}) {
     const bench::ScoreRow r = RunScored(c, "gsr");
-    // Ideal servo, massless gimbals (WBH's plant): conserved to 1e-9. First-order servo with
-    // gimbal inertia: computed drift 6.3e-8 at dt = 0.01 s, τ_s = 0.02 s (not yet understood;
-    // reported, not asserted at 1e-9).
-    if (!servo)
-      EXPECT_LE(r.momentum_drift, 1e-9);
-    else
-      EXPECT_LE(r.momentum_drift, 1e-6);
+    EXPECT_LE(r.momentum_drift, 1e-9) << ToString(c.plant.servo.mode);
     EXPECT_GT(r.max_rate, 0.01);  // the gimbals did move
+  }
+}
+
+// Why fixed substeps were not enough (the 6.3e-8 of the issue): the rate command is held over each
+// 10 ms control step, so every step starts a servo transient e^{-t/τ_s}; one RK4 substep of
+// h = 0.5 τ_s integrates it with a relative error ~ (h/τ_s)^5/120. The drift is truncation error,
+// falling at RK4's order as the substep shrinks (no inconsistent term: it would not fall).
+TEST(SteeringBenchmarks, FixedServoSubstepsDriftAtRk4Order) {
+  std::vector<double> drift;
+  for (double ratio : {0.5, 0.25, 0.125}) {
+    bench::CaseSpec c = ServoRollCase(0.0);
+    c.plant.servo.max_step_ratio = ratio;
+    drift.push_back(RunScored(c, "gsr").momentum_drift);
+  }
+  EXPECT_GT(drift[0], 1e-8);  // the figure of the issue, above its 1e-9
+  for (size_t i = 1; i < drift.size(); ++i) {
+    const double order = std::log2(drift[i - 1] / drift[i]);
+    EXPECT_GT(order, 3.5) << "halving " << i;
+    EXPECT_LT(order, 5.0) << "halving " << i;
   }
 }
 
