@@ -54,6 +54,11 @@ TEST(SpacecraftExperiment, UnknownKeysAndBadValuesAreErrors) {
       {"J_T_diag = [90, 70, 120]", "J_T_diag = [90, 0, 120]", "spacecraft.J_T_diag"},
       {"fig6_initial = \"I2\"", "fig6_initial = \"I9\"", "figures.fig6_initial"},
       {"tau_i_iterations = 3", "tau_i_iterations = 0", "controller.tau_i_iterations"},
+      // gamma_ddot = "previous" diverges at small dt: refused, naming the replacements.
+      {"dt = 0.1              #", "dt = 0.01 #",
+       "unstable below dt = 0.05 s; use gamma_ddot = \"neglect\""},
+      {"inertia_model = \"paper\"", "inertia_model = \"paper\"\nservo_step_tolerance = 1",
+       "spacecraft.servo_step_tolerance"},
   };
   for (const auto& b : bad) {
     const std::string e = ErrorOf(Replace(base, b.from, b.to));
