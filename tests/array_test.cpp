@@ -359,6 +359,9 @@ TEST(BadInput, WrongNumberOfAngles) {
   const Array p4 = MakeArray("pyramid4", kPaperSkew);
   const Array p6 = MakeArray("pyramid6", kPaperSkew);
   ExpectInvalid([&] { ArrayModel<4>{p6}; }, "pyramid6", "ArrayModel<4>(pyramid6)");
+  // Fewer CMGs than N: the size is checked before the axes are copied (under ASan a copy first
+  // was a heap-buffer-overflow read of the 3×4 axes; with Eigen's assertions, an abort).
+  ExpectInvalid([&] { ArrayModel<6>{p4}; }, "pyramid4", "ArrayModel<6>(pyramid4)");
   const ArrayModel<kDynamic> model(p4);
   IndexWorkspace<kDynamic> ws;
   IndexResult<kDynamic> r;

@@ -17,15 +17,21 @@ namespace cmglab {
 // The array's axes in fixed-size storage when N is known at compile time.
 template <int N>
 struct ArrayModel {
-  explicit ArrayModel(const Array& a) : name(a.name()), g(a.g()), h0(a.h0()), f0(a.f0()) {
+  // The size is checked before the axes are copied (a 3×n matrix copied into 3×N storage reads
+  // or writes past one of them; found by the sanitizer pass).
+  explicit ArrayModel(const Array& a) : name(Checked(a).name()), g(a.g()), h0(a.h0()), f0(a.f0()) {}
+  int size() const { return static_cast<int>(g.cols()); }
+  std::string name;
+  Mat3N<N> g, h0, f0;
+
+ private:
+  static const Array& Checked(const Array& a) {
     if (N != kDynamic && a.size() != N) {
       throw std::invalid_argument("array '" + a.name() + "' has " + std::to_string(a.size()) +
                                   " CMGs, expected " + std::to_string(N));
     }
+    return a;
   }
-  int size() const { return static_cast<int>(g.cols()); }
-  std::string name;
-  Mat3N<N> g, h0, f0;
 };
 
 template <int N>
