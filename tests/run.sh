@@ -22,8 +22,8 @@
 # The libraries stay at -O1 because the tests spend their time in them. The cold build of this
 # tree: 2264 CPU-s (user + sys; libraries 876, cli 314, runner 182, solvers 25, the 45 test files
 # about 650, fuzzers 50), i.e. about 20 min on 2 idle cores, against ~4500 CPU-s before.
-# Open: at -O0 the tests' copies of header templates (Eigen, ComputeKinematics) are the ones the
-# linker keeps, so a few tests run far slower than the rest (NoNan.Pyramid4EveryIndexAndLaw
+# Open (cause not yet confirmed): at -O0 the tests' copies of header templates (Eigen, kinematics) are
+# probably the ones the linker keeps, so a few tests run far slower than the rest (NoNan.Pyramid4EveryIndexAndLaw
 # 700 s, each TorqueGenerationClaims test ~150 s, each IndexDerivativesTest ~4 s at load 6-8);
 # those test programs should be compiled at -O1 before this pass goes on by default.
 # For local use: CMGLAB_RELEASE=0 skips step 2,
