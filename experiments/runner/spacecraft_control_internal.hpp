@@ -91,4 +91,8 @@ std::string SummaryMarkdown(const Settings& s, const std::vector<std::vector<std
                             const std::vector<SweepRow>& sweep, const std::vector<Ran>& ran,
                             const Deviations& dev);
 
+// The "The paper's claims, measured" section of summary.md (spacecraft_control_claims.cpp).
+std::string ClaimsSection(const Settings& s, const std::vector<SweepRow>& sweep,
+                          const std::vector<Ran>& ran, const Deviations& dev);
+
 }  // namespace cmglab::spacecraft_control
