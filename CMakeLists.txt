@@ -19,6 +19,8 @@ option(CMGLAB_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (Clang;
 # wins over -O1 -g1). tests/run.sh's sanitizer pass uses it: the libraries stay at -O1, while the
 # test files, mostly gtest and Eigen template instantiation, build ~3x faster at -O0.
 set(CMGLAB_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options added to the test programs only")
+set(CMGLAB_HOT_TEST_COMPILE_OPTIONS "" CACHE STRING
+    "Compile options added after those to the test programs marked HOT in tests/CMakeLists.txt")
 option(CMGLAB_BUILD_PYTHON "Build the Python module cmglab (python/; skipped if pybind11 is missing)" ON)
 option(CMGLAB_REQUIRE_PYTHON "Fail the configuration if the Python module cannot be built" OFF)
 

@@ -3,16 +3,22 @@
 # Adding a test file:
 #   cmglab_add_test(my_feature_test my_feature_test.cpp)
 #   cmglab_add_test(my_solver_test my_solver_test.cpp LIBS cmglab::some_backend)
+#   cmglab_add_test(my_heavy_test my_heavy_test.cpp HOT)   # compiled at -O1 in the sanitizer pass
 # Each test links cmglab::core and GTest::gtest_main and can include "test_util.hpp".
 find_package(GTest REQUIRED)
 include(GoogleTest)
 # The test programs' own options (CMGLAB_TEST_COMPILE_OPTIONS, root CMakeLists.txt; -O0 in the
-# sanitizer pass of tests/run.sh).
+# sanitizer pass of tests/run.sh). A program marked HOT also gets CMGLAB_HOT_TEST_COMPILE_OPTIONS
+# (-O1 there): it spends its time in header templates (Eigen, kinematics.hpp), and the linker keeps
+# the test object's copies of those, so at -O0 the library itself would run at -O0 speed.
 add_compile_options(${CMGLAB_TEST_COMPILE_OPTIONS})
 
 function(cmglab_add_test name)
-  cmake_parse_arguments(ARG "" "" "LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "HOT" "" "LIBS" ${ARGN})
   add_executable(${name} ${ARG_UNPARSED_ARGUMENTS})
+  if(ARG_HOT)
+    target_compile_options(${name} PRIVATE ${CMGLAB_HOT_TEST_COMPILE_OPTIONS})
+  endif()
   target_link_libraries(${name} PRIVATE cmglab::core GTest::gtest_main ${ARG_LIBS})
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   # Listing the tests runs the executable at build time; allow for slow sanitizer builds.
@@ -20,7 +26,7 @@ function(cmglab_add_test name)
 endfunction()
 
 cmglab_add_test(array_test array_test.cpp)
-cmglab_add_test(index_derivatives_test index_derivatives_test.cpp)
+cmglab_add_test(index_derivatives_test index_derivatives_test.cpp HOT)
 cmglab_add_test(index_paper_mode_test index_paper_mode_test.cpp)
 cmglab_add_test(index_special_points_test index_special_points_test.cpp)
 cmglab_add_test(index_limiter_test index_limiter_test.cpp)
@@ -34,9 +40,9 @@ cmglab_add_test(symmetric_eigen3_test symmetric_eigen3_test.cpp)
 cmglab_add_test(sincos4_test sincos4_test.cpp LIBS quadmath)
 cmglab_add_test(half_plane_angle_test half_plane_angle_test.cpp LIBS quadmath)
 # No NaN in any index or law output at 10⁵ random and constructed singular states.
-cmglab_add_test(no_nan_test no_nan_test.cpp)
+cmglab_add_test(no_nan_test no_nan_test.cpp HOT)
 cmglab_add_test(experiment_config_test experiment_config_test.cpp LIBS cmglab_experiments)
-cmglab_add_test(paper_claims_test paper_claims_test.cpp LIBS cmglab_experiments)
+cmglab_add_test(paper_claims_test paper_claims_test.cpp HOT LIBS cmglab_experiments)
 target_compile_definitions(experiment_config_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(paper_claims_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(nlohmann_json REQUIRED)
