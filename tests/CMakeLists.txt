@@ -100,6 +100,7 @@ cmglab_add_test(ideal_closed_loop_test ideal_closed_loop_test.cpp)
 cmglab_add_test(spacecraft_hot_path_test spacecraft_hot_path_test.cpp)
 # Gimbal-rate servo plant and the servo-mode loop (issue 15): conservation, RK4 order, no NaN.
 cmglab_add_test(gimbal_servo_test gimbal_servo_test.cpp)
+cmglab_add_test(spacecraft_sampled_servo_test spacecraft_sampled_servo_test.cpp)
 cmglab_add_test(spacecraft_experiment_test spacecraft_experiment_test.cpp LIBS cmglab_experiments)
 target_compile_definitions(spacecraft_experiment_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 cmglab_add_test(spacecraft_claims_test spacecraft_claims_test.cpp LIBS cmglab_experiments)

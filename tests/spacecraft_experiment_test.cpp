@@ -59,6 +59,11 @@ TEST(SpacecraftExperiment, UnknownKeysAndBadValuesAreErrors) {
        "unstable below dt = 0.05 s; use gamma_ddot = \"neglect\""},
       {"inertia_model = \"paper\"", "inertia_model = \"paper\"\nservo_step_tolerance = 1",
        "spacecraft.servo_step_tolerance"},
+      {"inertia_model = \"paper\"", "inertia_model = \"paper\"\ncontrol_sampling = \"sampled\"",
+       "spacecraft.control_sampling"},
+      // The ideal loop (this TOML's default gimbal_servo) has no held command to sample.
+      {"inertia_model = \"paper\"",
+       "inertia_model = \"paper\"\ncontrol_sampling = \"zero_order_hold\"", "needs a gimbal servo"},
   };
   for (const auto& b : bad) {
     const std::string e = ErrorOf(Replace(base, b.from, b.to));

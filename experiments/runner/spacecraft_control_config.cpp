@@ -23,7 +23,8 @@ bool ValidName(const std::string& s) {
 }
 
 // [spacecraft] gimbal_servo, servo_time_constant, servo_integral_gain, gimbal_rate_limit,
-// gimbal_accel_limit, servo_max_step_ratio, servo_step_tolerance (cmglab/dynamics/gimbal_servo.hpp).
+// gimbal_accel_limit, servo_max_step_ratio, servo_step_tolerance
+// (cmglab/dynamics/gimbal_servo.hpp).
 void ReadServo(const ConfigTable& sc, InertiaModel inertia, GimbalServoOptions* o) {
   try {
     o->mode = GimbalServoModeFromString(sc.String("gimbal_servo", "ideal"));
@@ -62,6 +63,18 @@ void ReadSpacecraft(const ConfigTable& root, Settings& s) {
   s.params.Omega = sc.Number("Omega", 600.0, Range::Positive());
   s.omega0 = ToVec3(sc.Numbers("omega0", std::vector<double>{0.01, 0.05, -0.01}, 3));
   ReadServo(sc, s.params.inertia, &s.run.servo);
+  // control_sampling: when eq. (25) and the law are evaluated in a servo mode
+  // (spacecraft_simulation.hpp).
+  try {
+    s.run.control_sampling = ControlSamplingFromString(sc.String("control_sampling", "continuous"));
+  } catch (const std::invalid_argument& e) {
+    sc.Fail("control_sampling", e.what());
+  }
+  if (s.run.control_sampling != ControlSampling::kContinuous &&
+      s.run.servo.mode == GimbalServoMode::kIdeal)
+    sc.Fail("control_sampling", "\"" + ToString(s.run.control_sampling) +
+                                    "\" needs a gimbal servo (gimbal_servo = \"first_order\" or "
+                                    "\"pi\"): with \"ideal\" the rates are the law's output");
   try {
     SpacecraftModel<kDynamic> check(s.array, s.params);
   } catch (const std::invalid_argument& e) {
@@ -119,8 +132,9 @@ void ReadSimulation(const ConfigTable& root, Settings& s, double* quick_duration
   // gain ~ 1/dt and diverges at small dt (docs/spacecraft.md#gimbal-acceleration).
   if (s.run.servo.mode == GimbalServoMode::kIdeal &&
       s.run.control.gamma_ddot == GammaDdotMode::kPrevious && s.run.dt < kPreviousMinDt)
-    sim.Fail("dt", "gamma_ddot = \"previous\" is unstable below dt = 0.05 s; use gamma_ddot = "
-                   "\"neglect\" or an exact gamma_ddot with gimbal_servo = \"first_order\"");
+    sim.Fail("dt",
+             "gamma_ddot = \"previous\" is unstable below dt = 0.05 s; use gamma_ddot = "
+             "\"neglect\" or an exact gamma_ddot with gimbal_servo = \"first_order\"");
   s.sample_every = sim.Number("sample_every", s.run.dt, Range::Positive());
   s.sample_stride = std::max(1L, std::lround(s.sample_every / s.run.dt));
   if (s.run.duration / s.run.dt > 1e7) sim.Fail("dt", "gives more than 1e7 steps");

@@ -39,7 +39,10 @@ std::string ServoNote(const Settings& s) {
                   " x the momentum scale; substeps = the most in one dt, rk4_substeps the total, "
                   "unresolved_substeps those kept at the smallest substep above the tolerance)"
             : std::to_string(ServoSubsteps(o, s.run.dt)) + " fixed substep(s) per dt")
-    << "; controller and law at every stage. The "
+    << (s.run.control_sampling == ControlSampling::kZeroOrderHold
+            ? "; controller and law sampled once per dt (zero-order hold: the command is held "
+              "over each step, law_evaluations = one per step). The "
+            : "; controller and law at every stage. The ")
     << "controller's tau_i uses the rate states (explicit: the tau_i and gamma_ddot keys do not "
     << "apply); its gamma_ddot term is left to feedback, exact in the plant. rate and rate_norm "
     << "are the plant's gimbal rates; saturated_steps counts substeps with a clipped or "

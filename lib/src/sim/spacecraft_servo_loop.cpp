@@ -1,6 +1,7 @@
 // Spacecraft rate control (§4.3) with the gimbal rates as plant states driven by a gimbal-rate
 // servo (cmglab/dynamics/gimbal_servo.hpp): RK4 on x = (ω, γ, γ̇[, ξ]), controller eq. (25) and
-// the steering law evaluated at every stage of every substep.
+// the steering law evaluated at every stage of every substep (ControlSampling::kContinuous) or
+// once per step with the command held over it (kZeroOrderHold).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -9,13 +10,15 @@
 
 #include "cmglab/dynamics/rk4_substeps.hpp"
 #include "cmglab/sim/spacecraft_simulation.hpp"
+#include "rate_loop_common.hpp"
 #include "rate_loop_stats.hpp"
 
 namespace cmglab {
 
 namespace {
 
-// One stage: controller (eq. 25) → law → command → plant derivative.
+// One stage: controller (eq. 25) → law → command → plant derivative; with `hold` set, the plant
+// derivative for the held command *hold (zero-order hold: no controller, no law).
 template <int N>
 struct ServoStage {
   const SteeringLaw<N>& law;
@@ -25,10 +28,17 @@ struct ServoStage {
   VecN<N> command;
   Vec3 u = Vec3::Zero(), omega_e = Vec3::Zero();
   bool law_ran = false;
+  const VecN<N>* hold = nullptr;
+  long evaluations = 0;  // controller + law evaluations
 
   void operator()(double t, const GimbalPlantState<N>& x, GimbalPlantRate<N>* dx) {
     ComputeSpacecraftState(m, x.gamma, &ws.state);
     const SpacecraftState<N>& st = ws.state;
+    if (hold) {
+      GimbalPlantDerivative(m, st, o.servo, x, *hold, m.external_torque(t), dx);
+      return;
+    }
+    ++evaluations;
     if (!(t == ws.reference_time)) {
       ws.reference = o.control.reference(t);
       ws.reference_time = t;
@@ -56,8 +66,8 @@ template <int N>
 SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
                                         const VecN<N>& gamma0, const Vec3& omega0,
                                         const SpacecraftRunOptions& o) {
+  internal::CheckRateRunInputs(m, gamma0, omega0, o);
   std::string error;
-  if (!o.control.IsValid(&error)) throw std::invalid_argument("spacecraft run: " + error);
   if (!o.servo.IsValid(&error)) throw std::invalid_argument("spacecraft run: " + error);
   if (o.servo.mode == GimbalServoMode::kIdeal)
     throw std::invalid_argument("spacecraft run: the servo loop needs a servo mode, not 'ideal'");
@@ -67,31 +77,14 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
                                 "J_T angular momentum is not conserved)");
   if (o.servo.mode == GimbalServoMode::kPi && !(m.params.I_cg > 0))
     throw std::invalid_argument("spacecraft run: the PI gimbal servo needs I_cg > 0");
-  if (!(o.dt > 0) || !std::isfinite(o.dt) || !(o.duration >= 0) || !std::isfinite(o.duration))
-    throw std::invalid_argument("spacecraft run: dt must be > 0 and duration >= 0");
   const int n = m.size();
-  if (gamma0.size() != n)
-    throw std::invalid_argument("spacecraft run: expected " + std::to_string(n) +
-                                " initial gimbal angles, got " + std::to_string(gamma0.size()));
-  if (!gamma0.allFinite() || !omega0.allFinite())
-    throw std::invalid_argument("spacecraft run: initial state must be finite");
 
   SpacecraftRunResult res;
   SpacecraftRunStats& s = res.stats;
   SpacecraftSeries& ser = res.series;
   const long steps = std::lround(o.duration / o.dt);
   const double dt = o.dt, hw = m.wheel_momentum();
-  if (o.record) {
-    const size_t rows = steps + 1;
-    ser.n = n;
-    for (auto* v : {&ser.t, &ser.condition_number, &ser.rate_norm, &ser.tracking_error,
-                    &ser.torque_error, &ser.momentum_norm})
-      v->reserve(rows);
-    ser.omega.reserve(3 * rows);
-    ser.omega_e.reserve(3 * rows);
-    ser.gamma.reserve(n * rows);
-    ser.rates.reserve(n * rows);
-  }
+  if (o.record) internal::ReserveSeries(n, steps + 1, &ser);
 
   ServoStage<N> stage{law, m, o, {}, VecN<N>::Zero(n)};
   GimbalPlantRate<N> k1, k2, k3, k4;
@@ -101,7 +94,6 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
   for (int it = 0; it < 3; ++it) {
     stage(0.0, x, &k1);
     if (stage.law_ran) x.rates = k1.command;
-    ++s.law_evaluations;
   }
   // Substeps: fixed, or by error control relative to the momentum scale (rk4_substeps.hpp).
   ComputeSpacecraftState(m, x.gamma, &stage.ws.state);
@@ -112,7 +104,6 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
   Rk4SubstepStats sub;
   auto deriv = [&](double t, const GimbalPlantState<N>& y, GimbalPlantRate<N>* k) {
     stage(t, y, k);
-    ++s.law_evaluations;
   };
   // One RK4 step from (t, y) with its first stage k1; returns the saturated stages.
   auto step = [&](double t, double h, const GimbalPlantState<N>& y, const GimbalPlantRate<N>& d1,
@@ -123,7 +114,6 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
     stage(t + 0.5 * h, xs, &k3);
     AdvanceGimbalPlant(y, h, k3, &xs);
     stage(t + h, xs, &k4);
-    s.law_evaluations += 3;
     // out = y + h/6 (k1 + 2 k2 + 2 k3 + k4)
     out->omega =
         y.omega + (h / 6) * (d1.omega_dot + 2 * k2.omega_dot + 2 * k3.omega_dot + k4.omega_dot);
@@ -139,13 +129,14 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
     return MomentumWeightedDifference(m, o.servo, a, b);
   };
 
+  const bool hold = o.control_sampling == ControlSampling::kZeroOrderHold;
+  VecN<N> held = VecN<N>::Zero(n);
   internal::RateLoopStats stats;
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0;; ++k) {
     const double t = k * dt;
     stage.ws.steer.diagnostics = true;
-    stage(t, x, &k1);  // stage 1 of the first substep: the recorded row k
-    ++s.law_evaluations;
+    stage(t, x, &k1);  // stage 1 of the first substep: the recorded row k (the sample)
     const SteerResult<N>& r = stage.ws.steer_result;
     const double cond = stage.law_ran ? r.condition_number : 0.0;
     const double rate_norm = x.rates.norm();
@@ -158,27 +149,23 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
       s.b_indefinite_steps += r.diagnostics.b_indefinite;
       s.rate_limited_steps += r.diagnostics.rate_limited;
     }
-    if (o.record) {
-      ser.t.push_back(t);
-      ser.condition_number.push_back(cond);
-      ser.rate_norm.push_back(rate_norm);
-      ser.tracking_error.push_back(err);
-      ser.torque_error.push_back(torque_err);
-      ser.momentum_norm.push_back(L);
-      for (int i = 0; i < 3; ++i) ser.omega.push_back(x.omega[i]);
-      for (int i = 0; i < 3; ++i) ser.omega_e.push_back(stage.omega_e[i]);
-      for (int i = 0; i < n; ++i) ser.gamma.push_back(x.gamma[i]);
-      for (int i = 0; i < n; ++i) ser.rates.push_back(x.rates[i]);
-    }
+    if (o.record)
+      internal::AppendSeriesRow<N>({t, cond, rate_norm, err, torque_err, L}, x.omega, stage.omega_e,
+                                   x.gamma, x.rates, &ser);
     if (k == steps) break;
 
     stage.ws.steer.diagnostics = false;
+    // Zero-order hold: k1 already is the plant derivative for the sampled command.
+    held = stage.command;
+    stage.hold = hold ? &held : nullptr;
     Rk4Interval<GimbalPlantState<N>, GimbalPlantRate<N>>(so, t, dt, k1, &x, &h_next, &sub, deriv,
                                                          step, difference);
+    stage.hold = nullptr;
     if (!x.omega.allFinite() || !x.gamma.allFinite() || !x.rates.allFinite())
       throw std::runtime_error(
           "spacecraft run: state became non-finite at t = " + std::to_string(t + dt) + " s");
   }
+  s.law_evaluations = stage.evaluations;
   s.substeps = std::max(1, sub.max_per_interval);
   s.saturated_steps = sub.flagged;
   s.rk4_substeps = sub.substeps;

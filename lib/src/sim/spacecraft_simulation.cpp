@@ -9,29 +9,50 @@
 #include <stdexcept>
 
 #include "cmglab/util.hpp"
+#include "rate_loop_common.hpp"
 #include "rate_loop_stats.hpp"
 
 namespace cmglab {
 
-std::string ToString(GammaDdotMode m) {
-  return m == GammaDdotMode::kNeglect ? "neglect" : "previous";
+namespace {
+
+// The value of a two-valued option named by `names` (case-insensitive); std::invalid_argument
+// naming the unknown string and the known ones otherwise.
+template <class E>
+E TwoWayFromString(std::string_view s, const char* what, const char* const (&names)[2], E first,
+                   E second) {
+  const std::string l = Lower(s);
+  if (l == names[0]) return first;
+  if (l == names[1]) return second;
+  throw std::invalid_argument("unknown " + std::string(what) + " '" + std::string(s) +
+                              "' (known: " + names[0] + ", " + names[1] + ")");
 }
-std::string ToString(TauIMode m) { return m == TauIMode::kPrevious ? "previous" : "fixed_point"; }
+
+constexpr const char* kGammaDdotNames[2] = {"neglect", "previous"};
+constexpr const char* kTauINames[2] = {"previous", "fixed_point"};
+constexpr const char* kSamplingNames[2] = {"continuous", "zero_order_hold"};
+
+}  // namespace
+
+std::string ToString(GammaDdotMode m) {
+  return kGammaDdotNames[m == GammaDdotMode::kNeglect ? 0 : 1];
+}
+std::string ToString(TauIMode m) { return kTauINames[m == TauIMode::kPrevious ? 0 : 1]; }
+std::string ToString(ControlSampling m) {
+  return kSamplingNames[m == ControlSampling::kContinuous ? 0 : 1];
+}
 
 GammaDdotMode GammaDdotModeFromString(std::string_view s) {
-  const std::string l = Lower(s);
-  if (l == "neglect") return GammaDdotMode::kNeglect;
-  if (l == "previous") return GammaDdotMode::kPrevious;
-  throw std::invalid_argument("unknown gamma_ddot treatment '" + std::string(s) +
-                              "' (known: neglect, previous)");
+  return TwoWayFromString(s, "gamma_ddot treatment", kGammaDdotNames, GammaDdotMode::kNeglect,
+                          GammaDdotMode::kPrevious);
 }
-
 TauIMode TauIModeFromString(std::string_view s) {
-  const std::string l = Lower(s);
-  if (l == "previous") return TauIMode::kPrevious;
-  if (l == "fixed_point") return TauIMode::kFixedPoint;
-  throw std::invalid_argument("unknown tau_i treatment '" + std::string(s) +
-                              "' (known: previous, fixed_point)");
+  return TwoWayFromString(s, "tau_i treatment", kTauINames, TauIMode::kPrevious,
+                          TauIMode::kFixedPoint);
+}
+ControlSampling ControlSamplingFromString(std::string_view s) {
+  return TwoWayFromString(s, "control sampling", kSamplingNames, ControlSampling::kContinuous,
+                          ControlSampling::kZeroOrderHold);
 }
 
 bool RateControlOptions::IsValid(std::string* error) const {
@@ -110,33 +131,19 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
                                    const SpacecraftRunOptions& o) {
   if (o.servo.mode != GimbalServoMode::kIdeal)
     return RunServoRateControl(law, m, gamma0, omega0, o);
-  std::string error;
-  if (!o.control.IsValid(&error)) throw std::invalid_argument("spacecraft run: " + error);
-  if (!(o.dt > 0) || !std::isfinite(o.dt) || !(o.duration >= 0) || !std::isfinite(o.duration))
-    throw std::invalid_argument("spacecraft run: dt must be > 0 and duration >= 0");
+  if (o.control_sampling != ControlSampling::kContinuous)
+    throw std::invalid_argument("spacecraft run: control sampling '" +
+                                ToString(o.control_sampling) +
+                                "' needs a gimbal servo mode (the ideal loop has no held command)");
+  internal::CheckRateRunInputs(m, gamma0, omega0, o);
   const int n = m.size();
-  if (gamma0.size() != n)
-    throw std::invalid_argument("spacecraft run: expected " + std::to_string(n) +
-                                " initial gimbal angles, got " + std::to_string(gamma0.size()));
-  if (!gamma0.allFinite() || !omega0.allFinite())
-    throw std::invalid_argument("spacecraft run: initial state must be finite");
 
   SpacecraftRunResult res;
   SpacecraftRunStats& s = res.stats;
   SpacecraftSeries& ser = res.series;
   const long steps = std::lround(o.duration / o.dt);
   const double dt = o.dt;
-  if (o.record) {
-    const size_t rows = steps + 1;
-    ser.n = n;
-    for (auto* v : {&ser.t, &ser.condition_number, &ser.rate_norm, &ser.tracking_error,
-                    &ser.torque_error, &ser.momentum_norm})
-      v->reserve(rows);
-    ser.omega.reserve(3 * rows);
-    ser.omega_e.reserve(3 * rows);
-    ser.gamma.reserve(n * rows);
-    ser.rates.reserve(n * rows);
-  }
+  if (o.record) internal::ReserveSeries(n, steps + 1, &ser);
 
   ClosedLoopWorkspace<N> ws;
   ClosedLoopEvaluation<N> e1, e2, e3, e4;
@@ -171,18 +178,9 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
     s.fallback_steps += r.diagnostics.fallback;
     s.b_indefinite_steps += r.diagnostics.b_indefinite;
     s.rate_limited_steps += r.diagnostics.rate_limited;
-    if (o.record) {
-      ser.t.push_back(t);
-      ser.condition_number.push_back(cond);
-      ser.rate_norm.push_back(rate_norm);
-      ser.tracking_error.push_back(err);
-      ser.torque_error.push_back(torque_err);
-      ser.momentum_norm.push_back(L);
-      for (int i = 0; i < 3; ++i) ser.omega.push_back(omega[i]);
-      for (int i = 0; i < 3; ++i) ser.omega_e.push_back(e1.omega_e[i]);
-      for (int i = 0; i < n; ++i) ser.gamma.push_back(gamma[i]);
-      for (int i = 0; i < n; ++i) ser.rates.push_back(e1.rates[i]);
-    }
+    if (o.record)
+      internal::AppendSeriesRow<N>({t, cond, rate_norm, err, torque_err, L}, omega, e1.omega_e,
+                                   gamma, e1.rates, &ser);
     if (k == steps) break;
 
     // Stages 2–4 (classical RK4); the law is evaluated at each, diagnostics off.

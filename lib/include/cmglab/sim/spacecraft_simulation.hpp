@@ -51,6 +51,14 @@
 namespace cmglab {
 
 enum class GammaDdotMode { kNeglect, kPrevious };
+// When the controller (eq. 25) and the steering law are evaluated in a servo mode:
+// kContinuous   at every RK4 stage of every substep (a continuous-time controller);
+// kZeroOrderHold once per step at t_k = k Δt (a flight computer's control sample), the rate
+//               command held over [t_k, t_k + Δt) (zero-order hold;
+//               docs/spacecraft.md#gimbal-servo).
+enum class ControlSampling { kContinuous, kZeroOrderHold };
+std::string ToString(ControlSampling m);                        // "continuous" | "zero_order_hold"
+ControlSampling ControlSamplingFromString(std::string_view s);  // throws std::invalid_argument
 enum class TauIMode { kPrevious, kFixedPoint };
 std::string ToString(GammaDdotMode m);  // "neglect" | "previous"
 std::string ToString(TauIMode m);       // "previous" | "fixed_point"
@@ -61,8 +69,8 @@ TauIMode TauIModeFromString(std::string_view s);
 struct RateControlOptions {
   double K_P = 0.2;  // Table 1
   // ω^e(t) (§4.3; rad/s): the paper's 0.1 sin((0.1, 0.2, 0.3) t) by default. Three channels.
-  TorqueProfile reference = TorqueProfile::Sinusoids(Vec3(0.1, 0.1, 0.1), Vec3(0.1, 0.2, 0.3),
-                                                     Vec3::Zero());
+  TorqueProfile reference =
+      TorqueProfile::Sinusoids(Vec3(0.1, 0.1, 0.1), Vec3(0.1, 0.2, 0.3), Vec3::Zero());
   // Default: one law evaluation per RK4 stage (the rates of the previous stage in τ_i).
   TauIMode tau_i = TauIMode::kPrevious;
   int tau_i_iterations = 3;  // law evaluations per stage for kFixedPoint (≥ 1)
@@ -132,6 +140,8 @@ struct SpacecraftRunOptions {
   // kIdeal (default): γ̇ = the law's output, the loop above (the paper). kFirstOrder / kPi: the
   // gimbal rates are plant states driven by the servo (RunServoRateControl below).
   GimbalServoOptions servo{GimbalServoMode::kIdeal};
+  // Servo modes only (kIdeal needs kContinuous: std::invalid_argument otherwise).
+  ControlSampling control_sampling = ControlSampling::kContinuous;
   bool record = true;  // keep the per-step series (off for timing)
 };
 
@@ -191,14 +201,16 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
                                    const SpacecraftRunOptions& options);
 
 // The closed loop with the gimbal rates as plant states (cmglab/dynamics/gimbal_servo.hpp),
-// state x = (ω, γ, γ̇[, ξ]), integrated by classical RK4 with ServoSubsteps(servo, dt) substeps
-// per dt; the controller and the law are evaluated at every stage on the stage's state, so the
-// command is a function of (t, x) and the scheme keeps RK4's order. Controller eq. (25) with
-// τ_i(γ̇, γ̈ = 0): γ̇ is the measured rate state (explicit: no fixed point, no finite difference);
-// the γ̈ term of τ_i is left out of the controller (it would make u depend on the command being
-// computed) and is exact in the plant. γ̇(0) = the law's command at t = 0 (three fixed-point
-// evaluations): the servo starts in step with the law. Rows and statistics at t_k = k dt as
-// above; rates and rate_norm are the plant's γ̇. Needs InertiaModel::kConsistent
+// state x = (ω, γ, γ̇[, ξ]), integrated by classical RK4 in substeps (fixed or error-controlled,
+// dynamics/rk4_substeps.hpp). kContinuous: the controller and the law are evaluated at every
+// stage on the stage's state, so the command is a function of (t, x). kZeroOrderHold: they are
+// evaluated once per step at (t_k, x_k) and the command is held over the step, so between samples
+// the plant's right-hand side is smooth in x (the clip acts on a constant). Controller eq. (25)
+// with τ_i(γ̇, γ̈ = 0): γ̇ is the measured rate state (explicit: no fixed point, no finite
+// difference); the γ̈ term of τ_i is left out of the controller (it would make u depend on the
+// command being computed) and is exact in the plant. γ̇(0) = the law's command at t = 0 (three
+// fixed-point evaluations): the servo starts in step with the law. Rows and statistics at t_k = k
+// dt as above; rates and rate_norm are the plant's γ̇. Needs InertiaModel::kConsistent
 // (std::invalid_argument otherwise: with the constant J_T momentum is not conserved).
 template <int N>
 SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
