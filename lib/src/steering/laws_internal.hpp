@@ -18,6 +18,29 @@ namespace cmglab::internal {
   template std::unique_ptr<SteeringLaw<4>> fn<4>(const LawOptions&); \
   template std::unique_ptr<SteeringLaw<kDynamic>> fn<kDynamic>(const LawOptions&);
 
+// A built-in law is a rule, Rule::Rates<N>(options, u, t, ws, out): the law proper of
+// SteeringLaw::Rates (same contract), with the law's options passed in. RuleLaw makes it a
+// SteeringLaw; CMGLAB_DEFINE_LAW(fn, Rule) defines and instantiates the factory fn<N>. Rules
+// declare Rates [[gnu::always_inline]], so that the virtual call runs the rule with no extra call
+// (the steering hot path: same instructions per step as one class per law).
+template <int N, class Rule>
+class RuleLaw final : public SteeringLaw<N> {
+ public:
+  using SteeringLaw<N>::SteeringLaw;
+
+ protected:
+  bool Rates(const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {
+    return Rule::Rates(this->options_, u, t, ws, out);
+  }
+};
+
+#define CMGLAB_DEFINE_LAW(fn, Rule)                               \
+  template <int N>                                                \
+  std::unique_ptr<SteeringLaw<N>> fn(const LawOptions& options) { \
+    return std::make_unique<RuleLaw<N, Rule>>(options);           \
+  }                                                               \
+  CMGLAB_INSTANTIATE_LAW(fn)
+
 CMGLAB_DECLARE_LAW(MakePinvLaw)  // pinv.cpp
 CMGLAB_DECLARE_LAW(MakeLeeLaw)   // lee.cpp
 CMGLAB_DECLARE_LAW(MakeSrLaw)    // sr.cpp (sr)

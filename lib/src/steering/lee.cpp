@@ -14,14 +14,10 @@
 
 namespace cmglab::internal {
 
-template <int N>
-class LeeLaw final : public SteeringLaw<N> {
- public:
-  using SteeringLaw<N>::SteeringLaw;
-
- protected:
-  bool Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {
-    const LawOptions& o = this->options_;
+struct LeeRule {
+  template <int N>
+  [[gnu::always_inline]] static bool Rates(const LawOptions& o, const Vec3& u, double,
+                                           SteerWorkspace<N>* ws, SteerResult<N>* out) {
     const auto& k = ws->index.kin;
     const int n = static_cast<int>(k.F.cols());
     IndexResult<N>& ir = ws->index_result;
@@ -76,10 +72,6 @@ class LeeLaw final : public SteeringLaw<N> {
   }
 };
 
-template <int N>
-std::unique_ptr<SteeringLaw<N>> MakeLeeLaw(const LawOptions& o) {
-  return std::make_unique<LeeLaw<N>>(o);
-}
-CMGLAB_INSTANTIATE_LAW(MakeLeeLaw)
+CMGLAB_DEFINE_LAW(MakeLeeLaw, LeeRule)
 
 }  // namespace cmglab::internal

@@ -6,14 +6,10 @@
 
 namespace cmglab::internal {
 
-template <int N>
-class LgLaw final : public SteeringLaw<N> {
- public:
-  using SteeringLaw<N>::SteeringLaw;
-
- protected:
-  bool Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {
-    const LawOptions& o = this->options_;
+struct LgRule {
+  template <int N>
+  [[gnu::always_inline]] static bool Rates(const LawOptions& o, const Vec3& u, double,
+                                           SteerWorkspace<N>* ws, SteerResult<N>* out) {
     const auto& k = ws->index.kin;
     IndexResult<N>& ir = ws->index_result;
     // ∇V5 = f_iᵀ adj(A) h_i and m = −2 V5.
@@ -33,10 +29,6 @@ class LgLaw final : public SteeringLaw<N> {
   }
 };
 
-template <int N>
-std::unique_ptr<SteeringLaw<N>> MakeLgLaw(const LawOptions& o) {
-  return std::make_unique<LgLaw<N>>(o);
-}
-CMGLAB_INSTANTIATE_LAW(MakeLgLaw)
+CMGLAB_DEFINE_LAW(MakeLgLaw, LgRule)
 
 }  // namespace cmglab::internal

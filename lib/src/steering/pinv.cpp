@@ -4,13 +4,10 @@
 
 namespace cmglab::internal {
 
-template <int N>
-class PinvLaw final : public SteeringLaw<N> {
- public:
-  using SteeringLaw<N>::SteeringLaw;
-
- protected:
-  bool Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {
+struct PinvRule {
+  template <int N>
+  [[gnu::always_inline]] static bool Rates(const LawOptions&, const Vec3& u, double,
+                                           SteerWorkspace<N>* ws, SteerResult<N>* out) {
     const auto& k = ws->index.kin;
     Vec3 w;
     if (SolveSymmetric3(k.A, u, &w)) {
@@ -23,10 +20,6 @@ class PinvLaw final : public SteeringLaw<N> {
   }
 };
 
-template <int N>
-std::unique_ptr<SteeringLaw<N>> MakePinvLaw(const LawOptions& o) {
-  return std::make_unique<PinvLaw<N>>(o);
-}
-CMGLAB_INSTANTIATE_LAW(MakePinvLaw)
+CMGLAB_DEFINE_LAW(MakePinvLaw, PinvRule)
 
 }  // namespace cmglab::internal

@@ -9,14 +9,10 @@
 
 namespace cmglab::internal {
 
-template <int N>
-class SdaLaw final : public SteeringLaw<N> {
- public:
-  using SteeringLaw<N>::SteeringLaw;
-
- protected:
-  bool Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {
-    const LawOptions& o = this->options_;
+struct SdaRule {
+  template <int N>
+  [[gnu::always_inline]] static bool Rates(const LawOptions& o, const Vec3& u, double,
+                                           SteerWorkspace<N>* ws, SteerResult<N>* out) {
     const auto& k = ws->index.kin;
     const double lambda = o.lambda0 * std::exp(-o.mu * k.A.determinant());
     out->diagnostics.sr_lambda = lambda;
@@ -32,10 +28,6 @@ class SdaLaw final : public SteeringLaw<N> {
   }
 };
 
-template <int N>
-std::unique_ptr<SteeringLaw<N>> MakeSdaLaw(const LawOptions& o) {
-  return std::make_unique<SdaLaw<N>>(o);
-}
-CMGLAB_INSTANTIATE_LAW(MakeSdaLaw)
+CMGLAB_DEFINE_LAW(MakeSdaLaw, SdaRule)
 
 }  // namespace cmglab::internal

@@ -10,20 +10,17 @@
 
 namespace cmglab::internal {
 
-template <int N>
-class SrLaw final : public SteeringLaw<N> {
- public:
-  SrLaw(const LawOptions& o, bool dither) : SteeringLaw<N>(o), dither_(dither) {}
-
- protected:
-  bool Rates(const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {
-    const LawOptions& o = this->options_;
+template <bool kDither>  // false: sr, true: gsr
+struct SrRule {
+  template <int N>
+  [[gnu::always_inline]] static bool Rates(const LawOptions& o, const Vec3& u, double t,
+                                           SteerWorkspace<N>* ws, SteerResult<N>* out) {
     const auto& k = ws->index.kin;
     const double det = k.A.determinant();
     const double lambda = o.lambda0 * std::exp(-o.mu * det);
     out->diagnostics.sr_lambda = lambda;
     Mat3 E = Mat3::Identity();
-    if (dither_) {
+    if constexpr (kDither) {
       Vec3 e;
       for (int i = 0; i < 3; ++i)
         e[i] = o.dither_amplitude * std::sin(o.dither_frequency * t + o.dither_phase[i]);
@@ -40,20 +37,9 @@ class SrLaw final : public SteeringLaw<N> {
     }
     return false;
   }
-
- private:
-  bool dither_;
 };
 
-template <int N>
-std::unique_ptr<SteeringLaw<N>> MakeSrLaw(const LawOptions& o) {
-  return std::make_unique<SrLaw<N>>(o, false);
-}
-template <int N>
-std::unique_ptr<SteeringLaw<N>> MakeGsrLaw(const LawOptions& o) {
-  return std::make_unique<SrLaw<N>>(o, true);
-}
-CMGLAB_INSTANTIATE_LAW(MakeSrLaw)
-CMGLAB_INSTANTIATE_LAW(MakeGsrLaw)
+CMGLAB_DEFINE_LAW(MakeSrLaw, SrRule<false>)
+CMGLAB_DEFINE_LAW(MakeGsrLaw, SrRule<true>)
 
 }  // namespace cmglab::internal
