@@ -207,11 +207,12 @@ TEST(ServoLoop, MomentumConservedOver200sForEveryLaw) {
   }
 }
 
-// The committed experiment's setting (experiments/spacecraft_servo.toml): τ_s = 5 ms, dt = 0.1 s,
-// 2 rad/s per gimbal, from I2 through the first singular pass (t ≈ 73.5 s). These laws ask for
-// rates far beyond the limit there; the command is clipped (counted) and switches sign as the
-// state crosses the singular surface. Fixed substeps of 2.5 ms do not resolve those switches
-// (drift 1.9e-4 for pinv); the error-controlled substeps do.
+// The committed experiment's servo and limit (experiments/spacecraft_servo.toml: τ_s = 5 ms,
+// dt = 0.1 s, 2 rad/s per gimbal) with a continuous controller (control_sampling = "continuous";
+// the experiment samples it, tests/spacecraft_sampled_servo_test.cpp), from I2 through the first
+// singular pass (t ≈ 73.5 s). These laws ask for rates far beyond the limit there; the command is
+// clipped (counted) and switches sign as the state crosses the singular surface. Fixed substeps of
+// 2.5 ms do not resolve those switches (drift 1.9e-4 for pinv); the error-controlled substeps do.
 TEST(ServoLoop, ExperimentSettingConservesMomentumThroughSingularPasses) {
   LoopSetting ls;
   ls.tau = 0.005;
