@@ -7,6 +7,7 @@
 //   - the drift falls at RK4's order 4 as the fixed substep shrinks at a fixed control step (the
 //     sampled controller is the same discrete system at every substep, so only the plant's
 //     integration error changes);
+//   - as dt → 0 the sampled loop approaches the continuous one at order 1 (a zero-order hold);
 //   - one law evaluation per step; the ideal loop refuses a held command.
 #include <gtest/gtest.h>
 
@@ -112,6 +113,39 @@ TEST(SampledServo, DriftFallsAtRk4OrderAsTheSubstepShrinks) {
     const double b = (final_omega[i + 1] - final_omega[i + 2]).norm();
     Report("zoh_omega_difference_ratio_" + std::to_string(i), a / b);
     EXPECT_GT(a / b, 8.0) << i;
+  }
+}
+
+// A held command is a first-order approximation of the continuous controller in the sample
+// period: from I1 (lee-V3, ρ = 0.1, no clipping) the difference of ω(20 s) between the sampled
+// and the continuous controller falls like dt (slope of log difference against log dt ≈ 1).
+TEST(SampledServo, ApproachesTheContinuousControllerLinearlyInDt) {
+  LawOptions lo = Law("lee");
+  lo.index = IndexId::kV3;
+  lo.rho = 0.1;
+  const auto law = MakeSteeringLaw<4>(lo);
+  const VecN<4> i1 = VecN<4>(0, -85, 0, 95) * kDeg;
+  auto final_omega = [&](ControlSampling sampling, double dt) {
+    SpacecraftRunOptions o = Committed(20);
+    o.dt = dt;
+    o.control_sampling = sampling;
+    const SpacecraftRunStats st =
+        RunRateControl<4>(*law, Model(), i1, Vec3(0.01, 0.05, -0.01), o).stats;
+    EXPECT_EQ(st.saturated_steps, 0);
+    EXPECT_LE(st.momentum_drift, 1e-9);
+    return st.final_omega;
+  };
+  const Vec3 continuous = final_omega(ControlSampling::kContinuous, 0.1);
+  std::vector<double> e;
+  for (double dt : {0.1, 0.05, 0.025}) {
+    e.push_back((final_omega(ControlSampling::kZeroOrderHold, dt) - continuous).norm());
+    Report("zoh_minus_continuous_dt_" + std::to_string(dt), e.back());
+  }
+  for (size_t i = 0; i + 1 < e.size(); ++i) {
+    const double order = std::log2(e[i] / e[i + 1]);
+    Report("zoh_sampling_order_" + std::to_string(i), order);
+    EXPECT_GT(order, 0.8) << i;
+    EXPECT_LT(order, 1.3) << i;
   }
 }
 
