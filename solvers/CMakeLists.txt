@@ -3,19 +3,29 @@
 # cmglab_solvers, which registers whichever were built (it exists, empty, with all three off).
 set(CMGLAB_SOLVER_BACKENDS)
 
+# cmglab_add_solver_backend(<name> <found> <missing> <package> <solver-target>): the target
+# cmglab_solver_<name> (alias cmglab::<name>_backend) from <name>/<name>_backend.cpp, linking
+# <solver-target> privately; a FATAL_ERROR naming <missing> and the Debian <package> unless the
+# variable <found> is true. Appends the upper-case name to CMGLAB_SOLVER_BACKENDS.
+function(cmglab_add_solver_backend name found missing package solver_target)
+  string(TOUPPER ${name} upper)
+  if(NOT ${found})
+    message(FATAL_ERROR "CMGLAB_WITH_${upper} is ON but ${missing} "
+                        "(install ${package} or configure with -DCMGLAB_WITH_${upper}=OFF)")
+  endif()
+  add_library(cmglab_solver_${name} ${name}/${name}_backend.cpp)
+  target_include_directories(cmglab_solver_${name} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/${name}>
+                                                         $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                         $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cmglab/solvers>)
+  add_library(cmglab::${name}_backend ALIAS cmglab_solver_${name})
+  target_link_libraries(cmglab_solver_${name} PUBLIC cmglab::core PRIVATE ${solver_target})
+  set(CMGLAB_SOLVER_BACKENDS ${CMGLAB_SOLVER_BACKENDS} ${upper} PARENT_SCOPE)
+endfunction()
+
 if(CMGLAB_WITH_CERES)
   find_package(Ceres 2.1 QUIET)
-  if(NOT Ceres_FOUND)
-    message(FATAL_ERROR "CMGLAB_WITH_CERES is ON but Ceres 2.1 was not found "
-                        "(install libceres-dev or configure with -DCMGLAB_WITH_CERES=OFF)")
-  endif()
   # The only Ceres translation unit (Ceres headers are template-heavy).
-  add_library(cmglab_solver_ceres ceres/ceres_backend.cpp)
-  target_include_directories(cmglab_solver_ceres PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/ceres>
-                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cmglab/solvers>)
-  add_library(cmglab::ceres_backend ALIAS cmglab_solver_ceres)
-  target_link_libraries(cmglab_solver_ceres PUBLIC cmglab::core PRIVATE Ceres::ceres)
-  list(APPEND CMGLAB_SOLVER_BACKENDS CERES)
+  cmglab_add_solver_backend(ceres Ceres_FOUND "Ceres 2.1 was not found" libceres-dev Ceres::ceres)
 endif()
 
 if(CMGLAB_WITH_IPOPT)
@@ -24,30 +34,14 @@ if(CMGLAB_WITH_IPOPT)
   if(PkgConfig_FOUND)
     pkg_check_modules(IPOPT QUIET IMPORTED_TARGET ipopt)
   endif()
-  if(NOT IPOPT_FOUND)
-    message(FATAL_ERROR "CMGLAB_WITH_IPOPT is ON but Ipopt was not found by pkg-config "
-                        "(install coinor-libipopt-dev or configure with -DCMGLAB_WITH_IPOPT=OFF)")
-  endif()
-  add_library(cmglab_solver_ipopt ipopt/ipopt_backend.cpp)
-  target_include_directories(cmglab_solver_ipopt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/ipopt>
-                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cmglab/solvers>)
-  add_library(cmglab::ipopt_backend ALIAS cmglab_solver_ipopt)
-  target_link_libraries(cmglab_solver_ipopt PUBLIC cmglab::core PRIVATE PkgConfig::IPOPT)
-  list(APPEND CMGLAB_SOLVER_BACKENDS IPOPT)
+  cmglab_add_solver_backend(ipopt IPOPT_FOUND "Ipopt was not found by pkg-config"
+                            coinor-libipopt-dev PkgConfig::IPOPT)
 endif()
 
 if(CMGLAB_WITH_NLOPT)
   find_package(NLopt 2.7 QUIET)
-  if(NOT NLopt_FOUND)
-    message(FATAL_ERROR "CMGLAB_WITH_NLOPT is ON but NLopt 2.7 was not found "
-                        "(install libnlopt-cxx-dev or configure with -DCMGLAB_WITH_NLOPT=OFF)")
-  endif()
-  add_library(cmglab_solver_nlopt nlopt/nlopt_backend.cpp)
-  target_include_directories(cmglab_solver_nlopt PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/nlopt>
-                                                      $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/cmglab/solvers>)
-  add_library(cmglab::nlopt_backend ALIAS cmglab_solver_nlopt)
-  target_link_libraries(cmglab_solver_nlopt PUBLIC cmglab::core PRIVATE NLopt::nlopt)
-  list(APPEND CMGLAB_SOLVER_BACKENDS NLOPT)
+  cmglab_add_solver_backend(nlopt NLopt_FOUND "NLopt 2.7 was not found" libnlopt-cxx-dev
+                            NLopt::nlopt)
 endif()
 
 add_library(cmglab_solvers registry.cpp)

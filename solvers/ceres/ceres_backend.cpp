@@ -93,12 +93,6 @@ class CeresBackend final : public SolverBackend<N> {
 
 }  // namespace
 
-template <int N>
-std::unique_ptr<SolverBackend<N>> MakeCeresBackend(const SolverOptions& options) {
-  return std::make_unique<CeresBackend<N>>(options);
-}
-
-template std::unique_ptr<SolverBackend<4>> MakeCeresBackend<4>(const SolverOptions&);
-template std::unique_ptr<SolverBackend<kDynamic>> MakeCeresBackend<kDynamic>(const SolverOptions&);
+CMGLAB_DEFINE_SOLVER_BACKEND(MakeCeresBackend, CeresBackend)
 
 }  // namespace cmglab::solvers

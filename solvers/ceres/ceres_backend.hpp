@@ -16,17 +16,10 @@
 // The public header names no Ceres type; Ceres is linked privately (target cmglab_solver_ceres).
 #pragma once
 
-#include <memory>
-
-#include "cmglab/steering/solver.hpp"
+#include "cmglab/solvers/backend_factory.hpp"
 
 namespace cmglab::solvers {
 
-template <int N>
-std::unique_ptr<SolverBackend<N>> MakeCeresBackend(const SolverOptions& options);
-
-extern template std::unique_ptr<SolverBackend<4>> MakeCeresBackend<4>(const SolverOptions&);
-extern template std::unique_ptr<SolverBackend<kDynamic>> MakeCeresBackend<kDynamic>(
-    const SolverOptions&);
+CMGLAB_DECLARE_SOLVER_BACKEND(MakeCeresBackend)
 
 }  // namespace cmglab::solvers

@@ -190,12 +190,6 @@ class IpoptBackend final : public SolverBackend<N> {
 
 }  // namespace
 
-template <int N>
-std::unique_ptr<SolverBackend<N>> MakeIpoptBackend(const SolverOptions& options) {
-  return std::make_unique<IpoptBackend<N>>(options);
-}
-
-template std::unique_ptr<SolverBackend<4>> MakeIpoptBackend<4>(const SolverOptions&);
-template std::unique_ptr<SolverBackend<kDynamic>> MakeIpoptBackend<kDynamic>(const SolverOptions&);
+CMGLAB_DEFINE_SOLVER_BACKEND(MakeIpoptBackend, IpoptBackend)
 
 }  // namespace cmglab::solvers

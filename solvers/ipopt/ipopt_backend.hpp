@@ -19,17 +19,10 @@
 // The public header names no Ipopt type; Ipopt is linked privately (target cmglab_solver_ipopt).
 #pragma once
 
-#include <memory>
-
-#include "cmglab/steering/solver.hpp"
+#include "cmglab/solvers/backend_factory.hpp"
 
 namespace cmglab::solvers {
 
-template <int N>
-std::unique_ptr<SolverBackend<N>> MakeIpoptBackend(const SolverOptions& options);
-
-extern template std::unique_ptr<SolverBackend<4>> MakeIpoptBackend<4>(const SolverOptions&);
-extern template std::unique_ptr<SolverBackend<kDynamic>> MakeIpoptBackend<kDynamic>(
-    const SolverOptions&);
+CMGLAB_DECLARE_SOLVER_BACKEND(MakeIpoptBackend)
 
 }  // namespace cmglab::solvers

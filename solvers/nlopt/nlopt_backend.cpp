@@ -123,12 +123,6 @@ class NloptBackend final : public SolverBackend<N> {
 
 }  // namespace
 
-template <int N>
-std::unique_ptr<SolverBackend<N>> MakeNloptBackend(const SolverOptions& options) {
-  return std::make_unique<NloptBackend<N>>(options);
-}
-
-template std::unique_ptr<SolverBackend<4>> MakeNloptBackend<4>(const SolverOptions&);
-template std::unique_ptr<SolverBackend<kDynamic>> MakeNloptBackend<kDynamic>(const SolverOptions&);
+CMGLAB_DEFINE_SOLVER_BACKEND(MakeNloptBackend, NloptBackend)
 
 }  // namespace cmglab::solvers

@@ -18,17 +18,10 @@
 // The public header names no NLopt type; NLopt is linked privately (target cmglab_solver_nlopt).
 #pragma once
 
-#include <memory>
-
-#include "cmglab/steering/solver.hpp"
+#include "cmglab/solvers/backend_factory.hpp"
 
 namespace cmglab::solvers {
 
-template <int N>
-std::unique_ptr<SolverBackend<N>> MakeNloptBackend(const SolverOptions& options);
-
-extern template std::unique_ptr<SolverBackend<4>> MakeNloptBackend<4>(const SolverOptions&);
-extern template std::unique_ptr<SolverBackend<kDynamic>> MakeNloptBackend<kDynamic>(
-    const SolverOptions&);
+CMGLAB_DECLARE_SOLVER_BACKEND(MakeNloptBackend)
 
 }  // namespace cmglab::solvers
