@@ -26,106 +26,129 @@ namespace {
 
 constexpr int kConfigurations = 100;
 
+// A back-end law solving problem `kind` from cold starts (the minimum-norm rates: the solver has
+// to do the work) at random non-singular configurations, seeded by back-end, index, array and
+// kind; `p` is the same problem at the configuration drawn last.
+template <int N>
+struct ColdStartRun {
+  ColdStartRun(const std::string& backend_name, IndexId index, const Array& a, ProblemKind kind)
+      : backend(backend_name),
+        id(index),
+        array(a),
+        model(a),
+        rng(Seed(backend_name + ToString(index) + a.name() + ToString(kind))),
+        lo(LeeOptions(id)),
+        so(ColdStart(kind)),
+        law(MakeSolverLaw<N>(lo, so, solvers::MakeBackend<N>(backend_name, so))),
+        p(lo, kind) {}
+
+  static SolverOptions ColdStart(ProblemKind kind) {
+    SolverOptions so;
+    so.problem = kind;
+    so.warm_start = WarmStart::kMinimumNorm;
+    return so;
+  }
+  // Draws the next configuration and sets `p` to it.
+  Configuration Draw() {
+    const Configuration c = RandomNonSingular(rng, array);
+    p.Set(model, VecN<N>(c.gamma), c.u);
+    return c;
+  }
+  // The law's step at c (into r); its solver summary.
+  const SolverSummary& Solve(const Configuration& c) {
+    law->Compute(model, VecN<N>(c.gamma), c.u, 0.0, &ws, &r);
+    return r.diagnostics.solver;
+  }
+
+  const std::string backend;
+  const IndexId id;
+  const Array array;
+  const ArrayModel<N> model;
+  std::mt19937_64 rng;
+  const LawOptions lo;
+  const SolverOptions so;
+  const std::unique_ptr<SolverLaw<N>> law;
+  SteeringProblem<N> p;
+  SteerWorkspace<N> ws;
+  SteerResult<N> r;
+};
+
 // ---- model: the back-end reproduces eq. (7) -------------------------------------------------
 
 template <int N>
-void ExpectModelMatchesEq7(const std::string& backend, IndexId id, const Array& array,
-                           const SolverOptions& so_in) {
-  const ArrayModel<N> model(array);
-  std::mt19937_64 rng(Seed(backend + ToString(id) + array.name() + "model"));
-  const LawOptions lo = LeeOptions(id);
-  SolverOptions so = so_in;
-  so.problem = ProblemKind::kModel;
-  so.warm_start = WarmStart::kMinimumNorm;  // a cold start: the solver has to do the work
-  const auto law = MakeSolverLaw<N>(lo, so, solvers::MakeBackend<N>(backend, so));
-  SteeringProblem<N> p(lo, ProblemKind::kModel);
-  SteerWorkspace<N> ws;
-  SteerResult<N> r;
+void ExpectModelMatchesEq7(ColdStartRun<N>&& run) {
   int checked = 0, skipped = 0;
   double worst = 0;
   while (checked < kConfigurations) {
-    const Configuration c = RandomNonSingular(rng, array);
+    const Configuration c = run.Draw();
     const VecN<N> gamma = c.gamma;
-    p.Set(model, gamma, c.u);
-    if (!ModelHasMinimiser(p)) {  // eq. (7) is then a saddle point, which no solver should find
+    if (!ModelHasMinimiser(run.p)) {  // eq. (7) is then a saddle point, which no solver should find
       ASSERT_LT(++skipped, kConfigurations) << "B is indefinite on null(F) too often";
       continue;
     }
-    const VecN<N> ref = AnalyticLeeRates<N>(lo, model, gamma, c.u);
-    law->Compute(model, gamma, c.u, 0.0, &ws, &r);
-    const SolverSummary& s = r.diagnostics.solver;
-    ASSERT_TRUE(r.diagnostics.solver_used);
+    const VecN<N> ref = AnalyticLeeRates<N>(run.lo, run.model, gamma, c.u);
+    const SolverSummary& s = run.Solve(c);
+    ASSERT_TRUE(run.r.diagnostics.solver_used);
     EXPECT_EQ(s.termination, Termination::kConverged)
-        << backend << " ended '" << ToString(s.termination) << "' at gamma " << Vec(gamma);
+        << run.backend << " ended '" << ToString(s.termination) << "' at gamma " << Vec(gamma);
     // A fallback returns the eq. (7) rates themselves: the comparison below would be vacuous.
-    ASSERT_FALSE(s.fallback) << backend << " fell back at gamma " << Vec(gamma);
-    const double e = RelativeError(r.rates, ref);
+    ASSERT_FALSE(s.fallback) << run.backend << " fell back at gamma " << Vec(gamma);
+    const double e = RelativeError(run.r.rates, ref);
     worst = std::max(worst, e);
-    EXPECT_NEAR(s.analytic_deviation, (r.rates - ref).norm(), 1e-14 * ref.norm());
+    EXPECT_NEAR(s.analytic_deviation, (run.r.rates - ref).norm(), 1e-14 * ref.norm());
     // 1e-8 on the paper's 4-CMG pyramid. With a 3-dimensional null space (pyramid6) the
     // line-search back-ends stop where φ's values no longer resolve the minimiser, ~1e-8
     // relative; there the bound is that resolution if it is larger (solver_test_util.hpp).
-    const double tolerance =
-        array.size() == 4 ? 1e-8 : std::max(1e-8, ValueResolution(p, ref).rates / ref.norm());
-    EXPECT_LE(e, tolerance) << backend << " " << ToString(id) << " rates " << Vec(r.rates)
-                            << " vs eq. (7) " << Vec(ref) << " at gamma " << Vec(gamma) << ", u "
-                            << Vec(c.u) << " (" << s.iterations << " iterations)";
+    const double tolerance = run.array.size() == 4
+                                 ? 1e-8
+                                 : std::max(1e-8, ValueResolution(run.p, ref).rates / ref.norm());
+    EXPECT_LE(e, tolerance) << run.backend << " " << ToString(run.id) << " rates "
+                            << Vec(run.r.rates) << " vs eq. (7) " << Vec(ref) << " at gamma "
+                            << Vec(gamma) << ", u " << Vec(c.u) << " (" << s.iterations
+                            << " iterations)";
     ++checked;
   }
-  EXPECT_EQ(law->counters(ws).fallbacks, 0);
+  EXPECT_EQ(run.law->counters(run.ws).fallbacks, 0);
   testing::Test::RecordProperty("worst_relative_error", std::to_string(worst));
 }
 
 // ---- full: feasible, stationary, and no worse than eq. (7) ----------------------------------
 
 template <int N>
-void ExpectFullSolved(const std::string& backend, IndexId id, const Array& array,
-                      const SolverOptions& so_in) {
-  const ArrayModel<N> model(array);
-  std::mt19937_64 rng(Seed(backend + ToString(id) + array.name() + "full"));
-  const LawOptions lo = LeeOptions(id);
-  SolverOptions so = so_in;
-  so.problem = ProblemKind::kFull;
-  so.warm_start = WarmStart::kMinimumNorm;
-  const auto law = MakeSolverLaw<N>(lo, so, solvers::MakeBackend<N>(backend, so));
-  SteeringProblem<N> p(lo, ProblemKind::kFull);
-  SteerWorkspace<N> ws;
-  SteerResult<N> r;
+void ExpectFullSolved(ColdStartRun<N>&& run) {
   double worst_gain = 0;
   for (int k = 0; k < kConfigurations; ++k) {
-    const Configuration c = RandomNonSingular(rng, array);
+    const Configuration c = run.Draw();
     const VecN<N> gamma = c.gamma;
-    p.Set(model, gamma, c.u);
-    const VecN<N> ref = AnalyticLeeRates<N>(lo, model, gamma, c.u);
+    const VecN<N> ref = AnalyticLeeRates<N>(run.lo, run.model, gamma, c.u);
     double f_ref = 0;
-    ASSERT_TRUE(p.Evaluate(ref, &f_ref, nullptr, nullptr)) << "at gamma " << Vec(gamma);
-    law->Compute(model, gamma, c.u, 0.0, &ws, &r);
-    const SolverSummary& s = r.diagnostics.solver;
+    ASSERT_TRUE(run.p.Evaluate(ref, &f_ref, nullptr, nullptr)) << "at gamma " << Vec(gamma);
+    const SolverSummary& s = run.Solve(c);
     EXPECT_EQ(s.termination, Termination::kConverged)
-        << backend << " ended '" << ToString(s.termination) << "' at gamma " << Vec(gamma);
-    ASSERT_FALSE(s.fallback) << backend << " fell back at gamma " << Vec(gamma);
-    const double residual = p.ConstraintResidual(r.rates);
-    EXPECT_LE(residual, 1e-9) << backend << " at gamma " << Vec(gamma);
+        << run.backend << " ended '" << ToString(s.termination) << "' at gamma " << Vec(gamma);
+    ASSERT_FALSE(s.fallback) << run.backend << " fell back at gamma " << Vec(gamma);
+    const double residual = run.p.ConstraintResidual(run.r.rates);
+    EXPECT_LE(residual, 1e-9) << run.backend << " at gamma " << Vec(gamma);
     EXPECT_DOUBLE_EQ(s.constraint_residual, residual);
     double f = 0;
     VecN<N> g;
-    ASSERT_TRUE(p.Evaluate(r.rates, &f, &g, nullptr));
+    ASSERT_TRUE(run.p.Evaluate(run.r.rates, &f, &g, nullptr));
     EXPECT_DOUBLE_EQ(s.objective, f);
     // No worse than eq. (7)'s rates, up to the rounding of the two objective values.
-    const Resolution res = ValueResolution(p, VecN<N>(r.rates));
+    const Resolution res = ValueResolution(run.p, VecN<N>(run.r.rates));
     EXPECT_LE(f, f_ref + 2 * res.objective)
-        << backend << " " << ToString(id) << ": objective " << f << " > eq. (7)'s " << f_ref
+        << run.backend << " " << ToString(run.id) << ": objective " << f << " > eq. (7)'s " << f_ref
         << " at gamma " << Vec(gamma);
     worst_gain = std::max(worst_gain, f_ref - f);
     // First-order optimality on {F γ̇ = u}: the reduced gradient Zᵀ∇φ vanishes to the solver's
     // tolerance or, if coarser, to what φ's rounding lets any value-comparing solver resolve
     // (~1e-6 here: V is rounded to ε|V| and divided by c = 0.001).
-    const double reduced = (p.null_basis().transpose() * g).template lpNorm<Eigen::Infinity>();
-    EXPECT_LE(reduced, std::max(so.tolerance, res.reduced_gradient))
-        << backend << " " << ToString(id) << ": reduced gradient " << reduced << " at gamma "
-        << Vec(gamma);
+    const double reduced = (run.p.null_basis().transpose() * g).template lpNorm<Eigen::Infinity>();
+    EXPECT_LE(reduced, std::max(run.so.tolerance, res.reduced_gradient))
+        << run.backend << " " << ToString(run.id) << ": reduced gradient " << reduced
+        << " at gamma " << Vec(gamma);
   }
-  EXPECT_EQ(law->counters(ws).fallbacks, 0);
+  EXPECT_EQ(run.law->counters(run.ws).fallbacks, 0);
   testing::Test::RecordProperty("largest_objective_gain_over_eq7", std::to_string(worst_gain));
 }
 
@@ -149,17 +172,17 @@ class BackendIndexTest : public testing::TestWithParam<Param> {
 
 TEST_P(BackendIndexTest, ModelMatchesEq7) {
   if (fixed()) {
-    ExpectModelMatchesEq7<4>(backend(), index(), array(), {});
+    ExpectModelMatchesEq7<4>({backend(), index(), array(), ProblemKind::kModel});
   } else {
-    ExpectModelMatchesEq7<kDynamic>(backend(), index(), array(), {});
+    ExpectModelMatchesEq7<kDynamic>({backend(), index(), array(), ProblemKind::kModel});
   }
 }
 
 TEST_P(BackendIndexTest, FullMeetsConstraintAndBeatsEq7) {
   if (fixed()) {
-    ExpectFullSolved<4>(backend(), index(), array(), {});
+    ExpectFullSolved<4>({backend(), index(), array(), ProblemKind::kFull});
   } else {
-    ExpectFullSolved<kDynamic>(backend(), index(), array(), {});
+    ExpectFullSolved<kDynamic>({backend(), index(), array(), ProblemKind::kFull});
   }
 }
 

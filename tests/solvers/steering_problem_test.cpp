@@ -12,6 +12,7 @@
 #include <cmath>
 #include <random>
 #include <tuple>
+#include <utility>
 
 #include "cmglab/finite_difference.hpp"
 #include "cmglab/steering/problem.hpp"
@@ -41,6 +42,26 @@ class ProblemDerivativeTest : public testing::TestWithParam<Param> {
   }
 };
 
+// Central differences at x of the value and of the gradient of evaluate(x, &f, &g) — the
+// problem's Evaluate or EvaluateReduced without the Hessian; X and G its argument and gradient
+// types: {gradient, Hessian}. Every evaluation must succeed.
+template <class X, class G, class Evaluate>
+std::pair<Eigen::VectorXd, Eigen::MatrixXd> CentralDerivatives(const Evaluate& evaluate,
+                                                               const Eigen::VectorXd& x) {
+  auto value = [&](const Eigen::VectorXd& y) {
+    double f = 0;
+    EXPECT_TRUE(evaluate(X(y), &f, nullptr));
+    return f;
+  };
+  auto gradient = [&](const Eigen::VectorXd& y) {
+    double f = 0;
+    G g;
+    EXPECT_TRUE(evaluate(X(y), &f, &g));
+    return Eigen::VectorXd(g);
+  };
+  return {CentralGradient(value, x, kStep), CentralJacobian(gradient, x, kStep)};
+}
+
 template <int N>
 void CheckDerivatives(IndexId id, ProblemKind kind, const Array& array, std::uint64_t seed) {
   const ArrayModel<N> model(array);
@@ -53,24 +74,16 @@ void CheckDerivatives(IndexId id, ProblemKind kind, const Array& array, std::uin
     // Rates of the size a steering step takes (|γ̇| ~ 1), not only near the optimum.
     Eigen::VectorXd rates(array.size());
     for (int i = 0; i < rates.size(); ++i) rates[i] = normal(rng);
-    auto value = [&](const Eigen::VectorXd& r) {
-      double f = 0;
-      EXPECT_TRUE(p.Evaluate(VecN<N>(r), &f, nullptr, nullptr));
-      return f;
+    auto full = [&](const VecN<N>& r, double* f, VecN<N>* g) {
+      return p.Evaluate(r, f, g, nullptr);
     };
-    auto gradient = [&](const Eigen::VectorXd& r) {
-      double f = 0;
-      VecN<N> g;
-      EXPECT_TRUE(p.Evaluate(VecN<N>(r), &f, &g, nullptr));
-      return Eigen::VectorXd(g);
-    };
-    double f = 0;
+    double f = 0, f_value_only = 0;
     VecN<N> g;
     MatN<N> H;
     ASSERT_TRUE(p.Evaluate(VecN<N>(rates), &f, &g, &H)) << "at gamma " << Vec(c.gamma);
-    EXPECT_DOUBLE_EQ(f, value(rates));
-    const Eigen::VectorXd g_fd = CentralGradient(value, rates, kStep);
-    const Eigen::MatrixXd H_fd = CentralJacobian(gradient, rates, kStep);
+    EXPECT_TRUE(full(VecN<N>(rates), &f_value_only, nullptr));
+    EXPECT_DOUBLE_EQ(f, f_value_only);
+    const auto [g_fd, H_fd] = CentralDerivatives<VecN<N>, VecN<N>>(full, rates);
     EXPECT_LE(RelError(g, g_fd), kTolerance)
         << ToString(id) << " " << ToString(kind) << " gradient " << Vec(g) << " vs " << Vec(g_fd)
         << " at gamma " << Vec(c.gamma);
@@ -82,25 +95,16 @@ void CheckDerivatives(IndexId id, ProblemKind kind, const Array& array, std::uin
 
     // The reduced problem f(z) = φ(γ̇ₚ + Zz).
     const Eigen::VectorXd z = Eigen::VectorXd(p.ReducedFromRates(VecN<N>(rates)));
-    auto reduced_value = [&](const Eigen::VectorXd& zz) {
-      double v = 0;
-      EXPECT_TRUE(p.EvaluateReduced(VecZ<N>(zz), &v, nullptr, nullptr));
-      return v;
-    };
-    auto reduced_gradient = [&](const Eigen::VectorXd& zz) {
-      double v = 0;
-      VecZ<N> gz;
-      EXPECT_TRUE(p.EvaluateReduced(VecZ<N>(zz), &v, &gz, nullptr));
-      return Eigen::VectorXd(gz);
+    auto reduced = [&](const VecZ<N>& zz, double* v, VecZ<N>* gz) {
+      return p.EvaluateReduced(zz, v, gz, nullptr);
     };
     double fz = 0;
     VecZ<N> gz;
     MatZ<N> Hz;
     ASSERT_TRUE(p.EvaluateReduced(VecZ<N>(z), &fz, &gz, &Hz));
-    EXPECT_LE(RelError(gz, CentralGradient(reduced_value, z, kStep)), kTolerance)
-        << "reduced gradient";
-    EXPECT_LE(RelError(Hz, CentralJacobian(reduced_gradient, z, kStep)), kTolerance)
-        << "reduced Hessian";
+    const auto [gz_fd, Hz_fd] = CentralDerivatives<VecZ<N>, VecZ<N>>(reduced, z);
+    EXPECT_LE(RelError(gz, gz_fd), kTolerance) << "reduced gradient";
+    EXPECT_LE(RelError(Hz, Hz_fd), kTolerance) << "reduced Hessian";
   }
 }
 
