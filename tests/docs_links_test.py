@@ -53,11 +53,10 @@ def slugify(text):
     return text.replace(" ", "-")
 
 
-def markdown_lines(text):
-    """(line number, line) outside fenced code blocks and display math; inline math and code
-    spans blanked."""
+def lines_outside_fences(text):
+    """(line number, line, stripped line) of the lines outside fenced code blocks (the fences
+    themselves excluded)."""
     fence = None
-    in_math = False
     for number, line in enumerate(text.splitlines(), 1):
         stripped = line.strip()
         if fence:
@@ -67,6 +66,14 @@ def markdown_lines(text):
         if stripped.startswith("```") or stripped.startswith("~~~"):
             fence = stripped[:3]
             continue
+        yield number, line, stripped
+
+
+def markdown_lines(text):
+    """(line number, line) outside fenced code blocks and display math; inline math and code
+    spans blanked."""
+    in_math = False
+    for number, line, stripped in lines_outside_fences(text):
         if in_math:
             if "$$" in stripped:
                 in_math = False
@@ -83,16 +90,7 @@ def anchors_of(text):
     """The set of heading anchors of a Markdown page, duplicates numbered as GitHub does."""
     seen = {}
     anchors = set()
-    fence = None
-    for line in text.splitlines():
-        stripped = line.strip()
-        if fence:
-            if stripped.startswith(fence):
-                fence = None
-            continue
-        if stripped.startswith("```") or stripped.startswith("~~~"):
-            fence = stripped[:3]
-            continue
+    for _, line, _ in lines_outside_fences(text):
         m = HEADING.match(line)
         if not m:
             continue

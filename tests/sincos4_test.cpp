@@ -46,12 +46,18 @@ struct WorstError {
   }
 };
 
-void Check(const std::vector<double>& args, WorstError* worst) {
+// SinCos4 on args (four at a time) within 2 ulp of sin and cos; the worst errors are printed for
+// the performance notes (docs/performance.md), labelled `what`.
+void ExpectWithinTwoUlp(const std::vector<double>& args, const char* what) {
+  WorstError worst;
   for (std::size_t k = 0; k + 4 <= args.size(); k += 4) {
     double s[4], c[4];
     SinCos4(&args[k], s, c);
-    worst->Add(&args[k], s, c);
+    worst.Add(&args[k], s, c);
   }
+  EXPECT_LE(worst.sin, 2.0);
+  EXPECT_LE(worst.cos, 2.0);
+  std::printf("%s: worst sin %.3f ulp, worst cos %.3f ulp\n", what, worst.sin, worst.cos);
 }
 
 TEST(SinCos4, WithinTwoUlpOnRandomArguments) {
@@ -61,12 +67,7 @@ TEST(SinCos4, WithinTwoUlpOnRandomArguments) {
     std::uniform_real_distribution<double> u(-range, range);
     for (int i = 0; i < 20000; ++i) args.push_back(u(rng));
   }
-  WorstError worst;
-  Check(args, &worst);
-  EXPECT_LE(worst.sin, 2.0);
-  EXPECT_LE(worst.cos, 2.0);
-  // Recorded for the performance notes (docs/performance.md): the worst error is below 1 ulp.
-  std::printf("random: worst sin %.3f ulp, worst cos %.3f ulp\n", worst.sin, worst.cos);
+  ExpectWithinTwoUlp(args, "random");  // the worst error is below 1 ulp
 }
 
 TEST(SinCos4, WithinTwoUlpNextToMultiplesOfHalfPi) {
@@ -83,11 +84,7 @@ TEST(SinCos4, WithinTwoUlpNextToMultiplesOfHalfPi) {
     for (int j = 0; j < 3; ++j, x = std::nextafter(x, INFINITY)) args.push_back(x);
   }
   while (args.size() % 4 != 0) args.push_back(0.5);
-  WorstError worst;
-  Check(args, &worst);
-  EXPECT_LE(worst.sin, 2.0);
-  EXPECT_LE(worst.cos, 2.0);
-  std::printf("near k pi/2: worst sin %.3f ulp, worst cos %.3f ulp\n", worst.sin, worst.cos);
+  ExpectWithinTwoUlp(args, "near k pi/2");
 }
 
 TEST(SinCos4, SpecialValuesAndLargeArguments) {

@@ -230,16 +230,24 @@ TEST(StatsBootstrap, NaNAndEmptyInput) {
 // Wilcoxon signed-rank test (values cross-checked with scipy.stats.wilcoxon(x, y,
 // zero_method="wilcox", correction=False, method="approx")).
 
+// Every field of r against the values worked out by hand, {n, zeros, positive, negative, w_plus,
+// w_minus, z, p}: counts and rank sums exactly, z and p to 1e-12.
+void ExpectWilcoxon(const WilcoxonResult& r, const WilcoxonResult& hand) {
+  EXPECT_EQ(r.n, hand.n);
+  EXPECT_EQ(r.zeros, hand.zeros);
+  EXPECT_EQ(r.positive, hand.positive);
+  EXPECT_EQ(r.negative, hand.negative);
+  EXPECT_DOUBLE_EQ(r.w_plus, hand.w_plus);
+  EXPECT_DOUBLE_EQ(r.w_minus, hand.w_minus);
+  EXPECT_NEAR(r.z, hand.z, 1e-12);
+  EXPECT_NEAR(r.p, hand.p, 1e-12);
+}
+
 TEST(StatsWilcoxon, AllPositive) {
   // d = 1, 2, 3, 4, 5: ranks 1..5, W+ = 15, n = 5, E = 5·6/4 = 7.5,
   // Var = 5·6·11/24 = 13.75, z = 7.5/√13.75 = 2.0225996, p = erfc(z/√2) = 0.0431144.
   const WilcoxonResult r = WilcoxonSignedRank({1, 2, 3, 4, 5}, {0, 0, 0, 0, 0});
-  EXPECT_EQ(r.n, 5);
-  EXPECT_EQ(r.positive, 5);
-  EXPECT_DOUBLE_EQ(r.w_plus, 15);
-  EXPECT_DOUBLE_EQ(r.w_minus, 0);
-  EXPECT_NEAR(r.z, 7.5 / std::sqrt(13.75), 1e-12);
-  EXPECT_NEAR(r.p, 0.043114446783075383, 1e-12);
+  ExpectWilcoxon(r, {5, 0, 5, 0, 15, 0, 7.5 / std::sqrt(13.75), 0.043114446783075383});
   // Swapping x and y flips the sign of z, not p.
   const WilcoxonResult s = WilcoxonSignedRank({0, 0, 0, 0, 0}, {1, 2, 3, 4, 5});
   EXPECT_NEAR(s.z, -r.z, 1e-12);
@@ -252,15 +260,8 @@ TEST(StatsWilcoxon, TiesAndZeros) {
   // 1.5, 1.5, 3.5, 3.5, 5, 6. W+ = 1.5 + 3.5 + 3.5 + 6 = 14.5, W− = 1.5 + 5 = 6.5 (sum 21 = 6·7/2).
   // E = 6·7/4 = 10.5; two tie groups of size 2: Σ(t³ − t) = 12, Var = 6·7·13/24 − 12/48 = 22.5;
   // z = 4/√22.5 = 0.8432740, p = 0.3990752.
-  const WilcoxonResult r = WilcoxonSignedRank({1, -1, 2, 2, 0, -3, 4}, {0, 0, 0, 0, 0, 0, 0});
-  EXPECT_EQ(r.n, 6);
-  EXPECT_EQ(r.zeros, 1);
-  EXPECT_EQ(r.positive, 4);
-  EXPECT_EQ(r.negative, 2);
-  EXPECT_DOUBLE_EQ(r.w_plus, 14.5);
-  EXPECT_DOUBLE_EQ(r.w_minus, 6.5);
-  EXPECT_NEAR(r.z, 4 / std::sqrt(22.5), 1e-12);
-  EXPECT_NEAR(r.p, 0.39907519654823725, 1e-12);
+  ExpectWilcoxon(WilcoxonSignedRank({1, -1, 2, 2, 0, -3, 4}, {0, 0, 0, 0, 0, 0, 0}),
+                 {6, 1, 4, 2, 14.5, 6.5, 4 / std::sqrt(22.5), 0.39907519654823725});
 }
 
 TEST(StatsWilcoxon, PairedDifferences) {
