@@ -1,7 +1,9 @@
 // Shared by the cmglab subcommands: the usage-error type, JSON numbers, printing results.
 #pragma once
 
+#include <CLI/CLI.hpp>
 #include <Eigen/Core>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 
@@ -24,6 +26,17 @@ nlohmann::ordered_json Matrix(const Eigen::MatrixXd& m);
 
 // The result of eval, steer, singular, envelope: one line of JSON on stdout.
 void PrintJson(const nlohmann::ordered_json& j);
+
+// The action (commands.hpp) of such a subcommand: -1 if `cmd` was not chosen, else prints
+// make_json() and returns 0.
+template <class MakeJson>
+std::function<int()> JsonAction(const CLI::App* cmd, MakeJson make_json) {
+  return [cmd, make_json]() -> int {
+    if (!*cmd) return -1;
+    PrintJson(make_json());
+    return 0;
+  };
+}
 
 // "cmglab: <kind>: wrote DIR" and its notes, on stderr (run, sweep, merge).
 void PrintReport(const ExperimentReport& rep);

@@ -37,11 +37,7 @@ Action AddEnvelope(CLI::App& app) {
       app.add_subcommand("envelope", "Radius of the momentum envelope along a direction (JSON)");
   AddList(cmd, "--direction", &a->direction, "x,y,z (nonzero, need not be unit)")->required();
   AddArrayOptions(cmd, &a->array);
-  return [cmd, a]() -> int {
-    if (!*cmd) return -1;
-    PrintJson(Envelope(*a));
-    return 0;
-  };
+  return JsonAction(cmd, [a] { return Envelope(*a); });
 }
 
 }  // namespace cmglab::cli

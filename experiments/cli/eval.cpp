@@ -50,11 +50,7 @@ Action AddEval(CLI::App& app) {
   AddHessianOption(cmd, &a->options.hessian, "Hessian (default exact)");
   AddNumber(cmd, "--th", &a->options.limiter_threshold,
             "limiter threshold Th of eq. (22), >= 0 (default 0 = off)", 0);
-  return [cmd, a]() -> int {
-    if (!*cmd) return -1;
-    PrintJson(Evaluate(*a));
-    return 0;
-  };
+  return JsonAction(cmd, [a] { return Evaluate(*a); });
 }
 
 }  // namespace cmglab::cli

@@ -24,19 +24,26 @@ struct RunArgs {
   bool quick = false, no_plots = false;
   int threads = 0, jobs = 0;
 };
+
+// --out (required), --quick, --no-plots, and the count option `count` (>= 0): run and reproduce.
+void AddOutputOptions(CLI::App* cmd, RunArgs* a, const std::string& out_help,
+                      const std::string& quick_help, const std::string& count, int* count_value,
+                      const std::string& count_help) {
+  cmd->add_option("--out", a->out, out_help)->required();
+  cmd->add_flag("--quick", a->quick, quick_help);
+  cmd->add_flag("--no-plots", a->no_plots, "skip the figures");
+  cmd->add_option(count, *count_value, count_help)->check(CLI::NonNegativeNumber);
+}
 }  // namespace
 
 Action AddRun(CLI::App& app) {
   auto a = std::make_shared<RunArgs>();
   CLI::App* cmd = app.add_subcommand("run", "Run one experiment file");
   cmd->add_option("file", a->file, "experiment TOML file")->required();
-  cmd->add_option("--out", a->out, "output directory (DIR/<experiment>/ is written)")->required();
-  cmd->add_flag("--quick", a->quick, "reduced horizon (smoke test)");
-  cmd->add_flag("--no-plots", a->no_plots, "skip the figures");
-  cmd->add_option("--threads", a->threads,
-                  "threads for the cases of an experiment that runs them concurrently "
-                  "(0: one per hardware thread; results do not depend on it)")
-      ->check(CLI::NonNegativeNumber);
+  AddOutputOptions(cmd, a.get(), "output directory (DIR/<experiment>/ is written)",
+                   "reduced horizon (smoke test)", "--threads", &a->threads,
+                   "threads for the cases of an experiment that runs them concurrently "
+                   "(0: one per hardware thread; results do not depend on it)");
   return [cmd, a]() -> int {
     if (!*cmd) return -1;
     ExperimentContext ctx{a->out, a->quick, !a->no_plots, &std::cerr, a->threads};
@@ -76,13 +83,10 @@ Action AddReproduce(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "reproduce",
       "Run every experiment under experiments/, a benchmark pass, and write EVALUATION.md");
-  cmd->add_option("--out", a->out, "output directory, e.g. results")->required();
-  cmd->add_flag("--quick", a->quick, "reduced horizons and benchmark times (smoke test)");
-  cmd->add_flag("--no-plots", a->no_plots, "skip the figures");
-  cmd->add_option("--jobs", a->jobs,
-                  "experiments run at once, each in its own process (0: all of them; 1: one "
-                  "after another); the results do not depend on it")
-      ->check(CLI::NonNegativeNumber);
+  AddOutputOptions(cmd, a.get(), "output directory, e.g. results",
+                   "reduced horizons and benchmark times (smoke test)", "--jobs", &a->jobs,
+                   "experiments run at once, each in its own process (0: all of them; 1: one "
+                   "after another); the results do not depend on it");
   return [cmd, a]() -> int {
     if (!*cmd) return -1;
     std::vector<std::filesystem::path> files;

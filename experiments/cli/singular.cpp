@@ -45,11 +45,7 @@ Action AddSingular(CLI::App& app) {
             "condition number above which a nonsingular state is classified by its nearby "
             "singular state (default 100, >= 1)",
             1);
-  return [cmd, a]() -> int {
-    if (!*cmd) return -1;
-    PrintJson(Classify(*a));
-    return 0;
-  };
+  return JsonAction(cmd, [a] { return Classify(*a); });
 }
 
 }  // namespace cmglab::cli

@@ -103,11 +103,7 @@ Action AddSteer(CLI::App& app) {
       ->required();
   AddNumber(cmd, "--time", &a->time, "time t (gsr dither), default 0");
   AddLawOptions(cmd, a.get());
-  return [cmd, a]() -> int {
-    if (!*cmd) return -1;
-    PrintJson(Steer(*a));
-    return 0;
-  };
+  return JsonAction(cmd, [a] { return Steer(*a); });
 }
 
 }  // namespace cmglab::cli
