@@ -41,3 +41,20 @@ def overlay(path, series, top, bottom, title):
     ax2.set_xlabel("t [s]")
     ax1.legend(fontsize=7, ncol=4)
     save(fig, path, title)
+
+
+def case_rows(path, cases, title, row_height, draw, **subplots):
+    """One row of two panels over t per case (nothing for no case): draw(case, left, right) plots
+    the row's axes; the panels get a grid and the last row the t label. `subplots`: extra
+    arguments of plt.subplots (e.g. sharey="col")."""
+    if not cases:
+        return
+    fig, axes = plt.subplots(len(cases), 2, figsize=(10, row_height * len(cases)), squeeze=False,
+                             sharex=True, **subplots)
+    for row, case in enumerate(cases):
+        draw(case, axes[row][0], axes[row][1])
+        for ax in axes[row]:
+            ax.grid(True, alpha=0.3)
+    for ax in axes[-1]:
+        ax.set_xlabel("t [s]")
+    save(fig, path, title)

@@ -12,7 +12,7 @@ import csv
 import os
 import sys
 
-from plot_common import overlay, plt, read, save, split
+from plot_common import case_rows, overlay, plt, read, save, split
 
 
 def label(case):
@@ -21,23 +21,16 @@ def label(case):
 
 def paper_figure(out, initial, cases, name, title):
     """One row per case as the paper's panels: condition number (left), |rate| (right)."""
-    if not cases:
-        return
-    fig, axes = plt.subplots(len(cases), 2, figsize=(10, 2.1 * len(cases)), squeeze=False,
-                             sharex=True, sharey="col")
-    for row, case in enumerate(cases):
+    def draw(case, left, right):
         d = read(f"{out}/series_{initial}_{case}.csv")
-        axes[row][0].plot(d["t"], d["condition_number"], linewidth=0.9)
-        axes[row][0].set_ylabel(f"{label(case)}\ncondition number", fontsize=8)
-        axes[row][0].set_yscale("log")
-        axes[row][1].plot(d["t"], d["rate_norm"], linewidth=0.9, color="C1")
-        axes[row][1].set_ylabel("|gimbal rate| [rad/s]", fontsize=8)
-        axes[row][1].set_yscale("log")
-        for ax in axes[row]:
-            ax.grid(True, alpha=0.3)
-    axes[-1][0].set_xlabel("t [s]")
-    axes[-1][1].set_xlabel("t [s]")
-    save(fig, f"{out}/{name}", title)
+        left.plot(d["t"], d["condition_number"], linewidth=0.9)
+        left.set_ylabel(f"{label(case)}\ncondition number", fontsize=8)
+        left.set_yscale("log")
+        right.plot(d["t"], d["rate_norm"], linewidth=0.9, color="C1")
+        right.set_ylabel("|gimbal rate| [rad/s]", fontsize=8)
+        right.set_yscale("log")
+
+    case_rows(f"{out}/{name}", cases, title, 2.1, draw, sharey="col")
 
 
 def all_cases(out, initial, cases):

@@ -6,25 +6,19 @@ steps each series row stands for), so a plotted peak is the peak summary.csv rep
 """
 import sys
 
-from plot_common import overlay, plt, read, save, split
+from plot_common import case_rows, overlay, plt, read, save, split
 
 
 def panel_figure(out, cases, name, title):
-    if not cases:
-        return
-    fig, axes = plt.subplots(len(cases), 2, figsize=(10, 2.2 * len(cases)), squeeze=False, sharex=True)
-    for row, case in enumerate(cases):
+    def draw(case, left, right):
         d = read(f"{out}/series_{case}.csv")
-        axes[row][0].plot(d["t"], d["peak_torque_error"], linewidth=0.8)
-        axes[row][0].set_ylabel(f"{case}\ntorque error (peak)")
-        axes[row][1].plot(d["t"], d["peak_condition_number"], linewidth=0.8, color="C1")
-        axes[row][1].set_ylabel("condition number")
-        axes[row][1].set_yscale("log")
-        for ax in axes[row]:
-            ax.grid(True, alpha=0.3)
-    axes[-1][0].set_xlabel("t [s]")
-    axes[-1][1].set_xlabel("t [s]")
-    save(fig, f"{out}/{name}", title)
+        left.plot(d["t"], d["peak_torque_error"], linewidth=0.8)
+        left.set_ylabel(f"{case}\ntorque error (peak)")
+        right.plot(d["t"], d["peak_condition_number"], linewidth=0.8, color="C1")
+        right.set_ylabel("condition number")
+        right.set_yscale("log")
+
+    case_rows(f"{out}/{name}", cases, title, 2.2, draw)
 
 
 def comparison(out, cases):
