@@ -199,6 +199,15 @@ GTEST_ALLOW_UNINSTANTIATED_PARAMETERIZED_TEST(BackendIndexTest);
 class BackendTest : public testing::TestWithParam<std::string> {
  protected:
   const std::string& backend() const { return GetParam(); }
+  // The back-end law for `lo` on problem `kind` with no iterations allowed, from the minimum-norm
+  // rates (not optimal, so no back-end can claim convergence).
+  std::unique_ptr<SolverLaw<4>> NoIterationsLaw(const LawOptions& lo, ProblemKind kind) const {
+    SolverOptions so;
+    so.problem = kind;
+    so.max_iterations = 0;
+    so.warm_start = WarmStart::kMinimumNorm;
+    return MakeSolverLaw<4>(lo, so, solvers::MakeBackend<4>(backend(), so));
+  }
 };
 
 // No iterations allowed: every solve ends kMaxIterations, the law uses eq. (7) instead, counts
@@ -206,11 +215,7 @@ class BackendTest : public testing::TestWithParam<std::string> {
 TEST_P(BackendTest, ForcedFailureFallsBackEveryStepAndTheRunGoesOn) {
   const ArrayModel<4> model(MakePyramid(4, kPaperSkew));
   const LawOptions lo = LeeOptions(IndexId::kV1);
-  SolverOptions so;
-  so.problem = ProblemKind::kFull;
-  so.max_iterations = 0;
-  so.warm_start = WarmStart::kMinimumNorm;  // not optimal, so no back-end can claim convergence
-  const auto law = MakeSolverLaw<4>(lo, so, solvers::MakeBackend<4>(backend(), so));
+  const auto law = NoIterationsLaw(lo, ProblemKind::kFull);
   TorqueRunOptions ro;
   ro.duration = 0.5;
   ro.record = false;
@@ -239,11 +244,7 @@ TEST_P(BackendTest, ForcedFailureFallsBackEveryStepAndTheRunGoesOn) {
 TEST_P(BackendTest, ForcedFailureSummary) {
   const ArrayModel<4> model(MakePyramid(4, kPaperSkew));
   const LawOptions lo = LeeOptions(IndexId::kV3);
-  SolverOptions so;
-  so.problem = ProblemKind::kModel;
-  so.max_iterations = 0;
-  so.warm_start = WarmStart::kMinimumNorm;
-  const auto law = MakeSolverLaw<4>(lo, so, solvers::MakeBackend<4>(backend(), so));
+  const auto law = NoIterationsLaw(lo, ProblemKind::kModel);
   const VecN<4> gamma = Deg({10, 55, 45, -10});
   const Vec3 u(0.3, -0.2, 0.5);
   SteerWorkspace<4> ws;
