@@ -16,6 +16,7 @@
 #include <numbers>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "cmglab/array.hpp"
@@ -61,55 +62,51 @@ void BM_Analytic(benchmark::State& state, IndexId id, HessianMode mode, Order or
   }
 }
 
-// Value plus a central-difference gradient from 2N value calls, step 1e-6.
-template <int N>
-void BM_GradientCD(benchmark::State& state, IndexId id, HessianMode mode) {
+// Central differences, step 1e-6, in each of the 4 angles of what EvaluateIndex gives at kOrder:
+//   kValue     the value plus a central-difference gradient from 2N value calls;
+//   kGradient  value and analytic gradient plus a central-difference Hessian from 2N gradient
+//              calls.
+template <int N, Order kOrder>
+void BM_CentralDifferences(benchmark::State& state, IndexId id, HessianMode mode) {
+  constexpr bool kGradientCD = kOrder == Order::kValue;
   IndexFixture<N> fx;
   const cmglab::IndexOptions opt{mode, 0.0};
   const double h = 1e-6;
-  cmglab::VecN<N> grad(4);
-  for (auto _ : state) {
-    cmglab::VecN<N> x = fx.Next();
-    cmglab::EvaluateIndex<N>(id, opt, fx.model, x, Order::kValue, &fx.ws, &fx.result);
-    benchmark::DoNotOptimize(fx.result.value);
-    for (int i = 0; i < 4; ++i) {
-      const double xi = x[i];
-      x[i] = xi + h;
-      cmglab::EvaluateIndex<N>(id, opt, fx.model, x, Order::kValue, &fx.ws, &fx.result);
-      const double fp = fx.result.value;
-      x[i] = xi - h;
-      cmglab::EvaluateIndex<N>(id, opt, fx.model, x, Order::kValue, &fx.ws, &fx.result);
-      grad[i] = (fp - fx.result.value) / (2 * h);
-      x[i] = xi;
-    }
-    benchmark::DoNotOptimize(grad);
-    benchmark::ClobberMemory();
+  // The differences (gradient or Hessian) and the output at x + h e_i (value or gradient).
+  std::conditional_t<kGradientCD, cmglab::VecN<N>, cmglab::MatN<N>> d;
+  std::conditional_t<kGradientCD, double, cmglab::VecN<N>> plus{};
+  if constexpr (kGradientCD) {
+    d.resize(4);
+  } else {
+    d.resize(4, 4);
+    plus.resize(4);
   }
-}
-
-// Value and analytic gradient plus a central-difference Hessian from 2N gradient calls.
-template <int N>
-void BM_HessianCD(benchmark::State& state, IndexId id, HessianMode mode) {
-  IndexFixture<N> fx;
-  const cmglab::IndexOptions opt{mode, 0.0};
-  const double h = 1e-6;
-  cmglab::MatN<N> hess(4, 4);
-  cmglab::VecN<N> gp(4);
+  auto output = [&]() -> const auto& {
+    if constexpr (kGradientCD) {
+      return fx.result.value;
+    } else {
+      return fx.result.gradient;
+    }
+  };
   for (auto _ : state) {
     cmglab::VecN<N> x = fx.Next();
-    cmglab::EvaluateIndex<N>(id, opt, fx.model, x, Order::kGradient, &fx.ws, &fx.result);
-    benchmark::DoNotOptimize(fx.result);
+    cmglab::EvaluateIndex<N>(id, opt, fx.model, x, kOrder, &fx.ws, &fx.result);
+    benchmark::DoNotOptimize(output());
     for (int i = 0; i < 4; ++i) {
       const double xi = x[i];
       x[i] = xi + h;
-      cmglab::EvaluateIndex<N>(id, opt, fx.model, x, Order::kGradient, &fx.ws, &fx.result);
-      gp = fx.result.gradient;
+      cmglab::EvaluateIndex<N>(id, opt, fx.model, x, kOrder, &fx.ws, &fx.result);
+      plus = output();
       x[i] = xi - h;
-      cmglab::EvaluateIndex<N>(id, opt, fx.model, x, Order::kGradient, &fx.ws, &fx.result);
-      hess.col(i) = (gp - fx.result.gradient) / (2 * h);
+      cmglab::EvaluateIndex<N>(id, opt, fx.model, x, kOrder, &fx.ws, &fx.result);
+      if constexpr (kGradientCD) {
+        d[i] = (plus - output()) / (2 * h);
+      } else {
+        d.col(i) = (plus - output()) / (2 * h);
+      }
       x[i] = xi;
     }
-    benchmark::DoNotOptimize(hess);
+    benchmark::DoNotOptimize(d);
     benchmark::ClobberMemory();
   }
 }
@@ -135,9 +132,11 @@ void RegisterAll() {
     }
     // Central differences (mode-independent for the gradient; the exact gradient for the Hessian).
     benchmark::RegisterBenchmark(Name(id, HessianMode::kExact, "gradient_cd", "fixed").c_str(),
-                                 BM_GradientCD<4>, id, HessianMode::kExact);
+                                 (BM_CentralDifferences<4, Order::kValue>), id,
+                                 HessianMode::kExact);
     benchmark::RegisterBenchmark(Name(id, HessianMode::kExact, "hessian_cd", "fixed").c_str(),
-                                 BM_HessianCD<4>, id, HessianMode::kExact);
+                                 (BM_CentralDifferences<4, Order::kGradient>), id,
+                                 HessianMode::kExact);
   }
   // The general path with N = 4, to compare with the fixed-size one.
   for (IndexId id : {IndexId::kV3, IndexId::kV1}) {
