@@ -18,15 +18,8 @@ TEST_P(BadExperimentFile, IsAConfigErrorAndWritesNothing) {
   const auto file = tmp.path() / (b.name + ".toml");
   WriteFile(file, b.text);
   const auto out = tmp.path() / "out";
-  try {
-    RunExperimentFile(file.string(), Quiet(out, true));
-    ADD_FAILURE() << "expected a ConfigError for " << b.name;
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find(file.string()), std::string::npos) << "names the file: " << m;
-    EXPECT_NE(m.find(b.expect_in_message), std::string::npos) << "message: " << m;
-    EXPECT_EQ(m.find('\n'), std::string::npos) << "one line: " << m;
-  }
+  ExpectConfigError([&] { RunExperimentFile(file.string(), Quiet(out, true)); }, file,
+                    b.expect_in_message);
   EXPECT_FALSE(std::filesystem::exists(out / "index_comparison"));
   EXPECT_FALSE(std::filesystem::exists(out / "torque_generation"));
 }

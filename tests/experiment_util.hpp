@@ -15,39 +15,9 @@
 
 #include "cmglab/io/csv.hpp"
 #include "experiment.hpp"
+#include "temp_dir.hpp"  // TempDir, ReadFile, WriteFile
 
 namespace cmglab::test {
-
-// A fresh folder under the system temp dir, removed at the end of the test.
-class TempDir {
- public:
-  explicit TempDir(const std::string& tag) {
-    path_ = std::filesystem::temp_directory_path() /
-            ("cmglab-test-" + tag + "-" + std::to_string(::getpid()));
-    std::filesystem::remove_all(path_);
-    std::filesystem::create_directories(path_);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    std::filesystem::remove_all(path_, ec);
-  }
-  const std::filesystem::path& path() const { return path_; }
-
- private:
-  std::filesystem::path path_;
-};
-
-inline std::string ReadFile(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-inline void WriteFile(const std::filesystem::path& p, const std::string& text) {
-  std::ofstream out(p, std::ios::binary);
-  out << text;
-}
 
 // A CSV as rows of named cells, read by the one CSV module (cmglab/io/csv.hpp).
 struct Csv {
@@ -91,6 +61,22 @@ inline Csv ReadCsv(const std::filesystem::path& p) {
 // The repository's experiments/ folder.
 inline std::filesystem::path ExperimentsDir() {
   return std::filesystem::path(CMGLAB_TEST_SOURCE_DIR) / "experiments";
+}
+
+// run() must throw a ConfigError with a one-line message that names `file` and contains `expect`
+// (a bad experiment file).
+template <class Run>
+void ExpectConfigError(const Run& run, const std::filesystem::path& file,
+                       const std::string& expect) {
+  try {
+    run();
+    ADD_FAILURE() << "expected a ConfigError for " << file;
+  } catch (const ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find(file.string()), std::string::npos) << "names the file: " << m;
+    EXPECT_NE(m.find(expect), std::string::npos) << "message: " << m;
+    EXPECT_EQ(m.find('\n'), std::string::npos) << "one line: " << m;
+  }
 }
 
 inline ExperimentContext Quiet(const std::filesystem::path& out, bool quick = false) {

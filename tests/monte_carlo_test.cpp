@@ -289,15 +289,8 @@ TEST_P(MonteCarloBadToml, IsAConfigErrorAndWritesNothing) {
   const fs::path file = tmp.path() / (b.name + ".toml");
   WriteFile(file, b.text);
   const fs::path out = tmp.path() / "out";
-  try {
-    mc::RunMonteCarloSweep(file.string(), Quiet(out), Threads(1));
-    ADD_FAILURE() << "expected a ConfigError for " << b.name;
-  } catch (const ConfigError& e) {
-    const std::string m = e.what();
-    EXPECT_NE(m.find(file.string()), std::string::npos) << "names the file: " << m;
-    EXPECT_NE(m.find(b.expect), std::string::npos) << "message: " << m;
-    EXPECT_EQ(m.find('\n'), std::string::npos) << "one line: " << m;
-  }
+  ExpectConfigError([&] { mc::RunMonteCarloSweep(file.string(), Quiet(out), Threads(1)); }, file,
+                    b.expect);
   EXPECT_FALSE(fs::exists(out / "monte_carlo"));
 }
 

@@ -8,6 +8,7 @@
 #include <map>
 
 #include "shard_sources.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 using cmglab::mc::ShardSpec;
@@ -91,15 +92,7 @@ TEST(SlurmShard, MalformedOrInconsistentVariablesNameTheVariable) {
 }
 
 namespace fs = std::filesystem;
-
-struct TempDir {
-  fs::path p = fs::temp_directory_path() / ("cmglab_shard_dirs_" + std::to_string(::getpid()));
-  TempDir() {
-    fs::remove_all(p);
-    fs::create_directories(p);
-  }
-  ~TempDir() { fs::remove_all(p); }
-};
+using cmglab::test::TempDir;
 
 void MakeShard(const fs::path& d) {
   fs::create_directories(d);
@@ -107,29 +100,29 @@ void MakeShard(const fs::path& d) {
 }
 
 TEST(MergeFolders, AcceptsShardFoldersAndSweepOutFolders) {
-  TempDir t;
-  MakeShard(t.p / "a" / "monte_carlo_shard_2_of_3");
-  MakeShard(t.p / "a" / "monte_carlo_shard_1_of_3");
-  fs::create_directories(t.p / "a" / ".monte_carlo_shard_3_of_3.staging-h-1");  // not a shard
-  MakeShard(t.p / "b" / "monte_carlo_shard_3_of_3");
+  TempDir t("shard-dirs");
+  MakeShard(t.path() / "a" / "monte_carlo_shard_2_of_3");
+  MakeShard(t.path() / "a" / "monte_carlo_shard_1_of_3");
+  fs::create_directories(t.path() / "a" / ".monte_carlo_shard_3_of_3.staging-h-1");  // not a shard
+  MakeShard(t.path() / "b" / "monte_carlo_shard_3_of_3");
   const auto got =
-      cmglab::mc::ExpandShardFolders({t.p / "a", t.p / "b" / "monte_carlo_shard_3_of_3"});
+      cmglab::mc::ExpandShardFolders({t.path() / "a", t.path() / "b" / "monte_carlo_shard_3_of_3"});
   ASSERT_EQ(got.size(), 3u);
-  EXPECT_EQ(got[0], t.p / "a" / "monte_carlo_shard_1_of_3");
-  EXPECT_EQ(got[1], t.p / "a" / "monte_carlo_shard_2_of_3");
-  EXPECT_EQ(got[2], t.p / "b" / "monte_carlo_shard_3_of_3");
+  EXPECT_EQ(got[0], t.path() / "a" / "monte_carlo_shard_1_of_3");
+  EXPECT_EQ(got[1], t.path() / "a" / "monte_carlo_shard_2_of_3");
+  EXPECT_EQ(got[2], t.path() / "b" / "monte_carlo_shard_3_of_3");
 }
 
 TEST(MergeFolders, RejectsAFolderWithoutShards) {
-  TempDir t;
-  fs::create_directories(t.p / "empty");
+  TempDir t("shard-dirs");
+  fs::create_directories(t.path() / "empty");
   try {
-    cmglab::mc::ExpandShardFolders({t.p / "empty"});
+    cmglab::mc::ExpandShardFolders({t.path() / "empty"});
     FAIL() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("neither a shard folder"), std::string::npos);
   }
-  EXPECT_THROW(cmglab::mc::ExpandShardFolders({t.p / "missing"}), std::invalid_argument);
+  EXPECT_THROW(cmglab::mc::ExpandShardFolders({t.path() / "missing"}), std::invalid_argument);
 }
 
 }  // namespace

@@ -11,18 +11,12 @@
 #include <sstream>
 
 #include "output.hpp"
+#include "temp_dir.hpp"
 
 namespace {
 namespace fs = std::filesystem;
-
-struct TempDir {
-  fs::path p = fs::temp_directory_path() / ("cmglab_staged_" + std::to_string(::getpid()));
-  TempDir() {
-    fs::remove_all(p);
-    fs::create_directories(p);
-  }
-  ~TempDir() { fs::remove_all(p); }
-};
+using cmglab::test::ReadFile;
+using cmglab::test::TempDir;
 
 std::string Host() {
   char buf[256] = {};
@@ -45,83 +39,76 @@ std::set<std::string> Names(const fs::path& d) {
   return s;
 }
 
-std::string Read(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 TEST(StagedDirectory, CommitReplacesTheWholeFolderAndCarriesNothingOver) {
-  TempDir t;
+  TempDir t("staged");
   {
-    cmglab::StagedDirectory d(t.p, "exp");
+    cmglab::StagedDirectory d(t.path(), "exp");
     d.WriteText("a.csv", "old\n");
     d.WriteText("fig.png", "old figure");
     d.Commit();
   }
   {
-    cmglab::StagedDirectory d(t.p, "exp");
+    cmglab::StagedDirectory d(t.path(), "exp");
     d.WriteText("a.csv", "new\n");
-    EXPECT_EQ(Read(t.p / "exp" / "a.csv"), "old\n");  // not visible before Commit()
+    EXPECT_EQ(ReadFile(t.path() / "exp" / "a.csv"), "old\n");  // not visible before Commit()
     d.Commit();
   }
-  EXPECT_EQ(Names(t.p / "exp"), (std::set<std::string>{"a.csv"}));  // no old fig.png
-  EXPECT_EQ(Read(t.p / "exp" / "a.csv"), "new\n");
-  EXPECT_EQ(Names(t.p), (std::set<std::string>{"exp"}));  // no staging or old folder left
+  EXPECT_EQ(Names(t.path() / "exp"), (std::set<std::string>{"a.csv"}));  // no old fig.png
+  EXPECT_EQ(ReadFile(t.path() / "exp" / "a.csv"), "new\n");
+  EXPECT_EQ(Names(t.path()), (std::set<std::string>{"exp"}));  // no staging or old folder left
 }
 
 TEST(StagedDirectory, WithoutCommitNothingChanges) {
-  TempDir t;
+  TempDir t("staged");
   {
-    cmglab::StagedDirectory d(t.p, "exp");
+    cmglab::StagedDirectory d(t.path(), "exp");
     d.WriteText("a.csv", "1\n");
     d.Commit();
   }
   {
-    cmglab::StagedDirectory d(t.p, "exp");
+    cmglab::StagedDirectory d(t.path(), "exp");
     d.WriteText("a.csv", "2\n");
   }
-  EXPECT_EQ(Read(t.p / "exp" / "a.csv"), "1\n");
-  EXPECT_EQ(Names(t.p), (std::set<std::string>{"exp"}));
+  EXPECT_EQ(ReadFile(t.path() / "exp" / "a.csv"), "1\n");
+  EXPECT_EQ(Names(t.path()), (std::set<std::string>{"exp"}));
 }
 
 TEST(StagedDirectory, StaleLeftoversOfDeadProcessesAreRemovedLiveOnesKept) {
-  TempDir t;
+  TempDir t("staged");
   const std::string dead = std::to_string(DeadPid()), live = std::to_string(::getppid());
-  fs::create_directories(t.p / "exp");
+  fs::create_directories(t.path() / "exp");
   for (const std::string& n :
        {".exp.staging-" + Host() + "-" + dead, ".exp.old-" + Host() + "-" + dead,
         ".exp.staging-" + Host() + "-" + live, ".exp.staging-otherhost-" + dead,
         ".expx.staging-" + Host() + "-" + dead})
-    fs::create_directories(t.p / n / "sub");
-  cmglab::StagedDirectory d(t.p, "exp");
+    fs::create_directories(t.path() / n / "sub");
+  cmglab::StagedDirectory d(t.path(), "exp");
   d.Commit();
-  EXPECT_EQ(Names(t.p), (std::set<std::string>{"exp", ".exp.staging-" + Host() + "-" + live,
-                                               ".exp.staging-otherhost-" + dead,
-                                               ".expx.staging-" + Host() + "-" + dead}));
+  EXPECT_EQ(Names(t.path()), (std::set<std::string>{"exp", ".exp.staging-" + Host() + "-" + live,
+                                                    ".exp.staging-otherhost-" + dead,
+                                                    ".expx.staging-" + Host() + "-" + dead}));
 }
 
 TEST(StagedDirectory, InterruptedTwoRenameCommitIsRepaired) {
   // Killed between rename(exp, .exp.old-…) and rename(staging, exp): exp is missing.
-  TempDir t;
+  TempDir t("staged");
   const std::string dead = std::to_string(DeadPid());
-  fs::create_directories(t.p / (".exp.old-" + Host() + "-" + dead));
-  std::ofstream(t.p / (".exp.old-" + Host() + "-" + dead) / "a.csv") << "previous\n";
-  fs::create_directories(t.p / (".exp.staging-" + Host() + "-" + dead));
-  cmglab::RemoveStaleLeftovers(t.p, "exp");
-  EXPECT_EQ(Names(t.p), (std::set<std::string>{"exp"}));
-  EXPECT_EQ(Read(t.p / "exp" / "a.csv"), "previous\n");
+  fs::create_directories(t.path() / (".exp.old-" + Host() + "-" + dead));
+  std::ofstream(t.path() / (".exp.old-" + Host() + "-" + dead) / "a.csv") << "previous\n";
+  fs::create_directories(t.path() / (".exp.staging-" + Host() + "-" + dead));
+  cmglab::RemoveStaleLeftovers(t.path(), "exp");
+  EXPECT_EQ(Names(t.path()), (std::set<std::string>{"exp"}));
+  EXPECT_EQ(ReadFile(t.path() / "exp" / "a.csv"), "previous\n");
 }
 
 TEST(WriteFileAtomically, ReplacesTheFileAndLeavesNoTemporary) {
-  TempDir t;
-  std::ofstream(t.p / "EVALUATION.md") << "old";
-  fs::create_directories(t.p /
+  TempDir t("staged");
+  std::ofstream(t.path() / "EVALUATION.md") << "old";
+  fs::create_directories(t.path() /
                          (".EVALUATION.md.staging-" + Host() + "-" + std::to_string(DeadPid())));
-  cmglab::WriteFileAtomically(t.p / "EVALUATION.md", "new");
-  EXPECT_EQ(Read(t.p / "EVALUATION.md"), "new");
-  EXPECT_EQ(Names(t.p), (std::set<std::string>{"EVALUATION.md"}));
+  cmglab::WriteFileAtomically(t.path() / "EVALUATION.md", "new");
+  EXPECT_EQ(ReadFile(t.path() / "EVALUATION.md"), "new");
+  EXPECT_EQ(Names(t.path()), (std::set<std::string>{"EVALUATION.md"}));
 }
 
 }  // namespace
