@@ -42,15 +42,27 @@ std::vector<Input> Inputs(const std::string& harness, const std::string& which) 
   return v;
 }
 
+// What a harness's test replays: its seed corpus, then its regressions.
+std::vector<Input> Replays(const std::string& harness) {
+  std::vector<Input> v = Inputs(harness, "corpus");
+  const std::vector<Input> found = Inputs(harness, "regressions");
+  v.insert(v.end(), found.begin(), found.end());
+  return v;
+}
+
+// How many of `inputs` are seeds (corpus/…).
+std::size_t Seeds(const std::vector<Input>& inputs) {
+  return std::count_if(inputs.begin(), inputs.end(),
+                       [](const Input& in) { return in.name.rfind("corpus/", 0) == 0; });
+}
+
 bool Starts(const std::string& name, const std::string& harness, const std::string& prefix) {
   return name.rfind("corpus/" + harness + "/" + prefix, 0) == 0;
 }
 
 TEST(FuzzRegression, TomlInputsKeepTheContract) {
-  auto inputs = Inputs("toml", "corpus");
-  ASSERT_GE(inputs.size(), 10u) << "seed corpus missing under " << kFuzzDir;
-  const auto found = Inputs("toml", "regressions");
-  inputs.insert(inputs.end(), found.begin(), found.end());
+  const std::vector<Input> inputs = Replays("toml");
+  ASSERT_GE(Seeds(inputs), 10u) << "seed corpus missing under " << kFuzzDir;
   for (const auto& in : inputs) {
     bool valid = false;
     EXPECT_EQ(cmglab::fuzz::TomlContract(in.bytes, &valid), "") << in.name;
@@ -65,10 +77,8 @@ TEST(FuzzRegression, TomlInputsKeepTheContract) {
 }
 
 TEST(FuzzRegression, CliInputsKeepTheContract) {
-  auto inputs = Inputs("cli", "corpus");
-  ASSERT_GE(inputs.size(), 10u) << "seed corpus missing under " << kFuzzDir;
-  const auto found = Inputs("cli", "regressions");
-  inputs.insert(inputs.end(), found.begin(), found.end());
+  const std::vector<Input> inputs = Replays("cli");
+  ASSERT_GE(Seeds(inputs), 10u) << "seed corpus missing under " << kFuzzDir;
   for (const auto& in : inputs) {
     int rc = -1;
     EXPECT_EQ(cmglab::fuzz::CliContract(in.bytes, &rc), "") << in.name;
@@ -82,10 +92,8 @@ TEST(FuzzRegression, CliInputsKeepTheContract) {
 }
 
 TEST(FuzzRegression, MergeCsvInputsKeepTheContract) {
-  auto inputs = Inputs("merge_csv", "corpus");
-  ASSERT_GE(inputs.size(), 5u) << "seed corpus missing under " << kFuzzDir;
-  const auto found = Inputs("merge_csv", "regressions");
-  inputs.insert(inputs.end(), found.begin(), found.end());
+  const std::vector<Input> inputs = Replays("merge_csv");
+  ASSERT_GE(Seeds(inputs), 5u) << "seed corpus missing under " << kFuzzDir;
   for (const auto& in : inputs) {
     bool accepted = false;
     EXPECT_EQ(cmglab::fuzz::MergeCsvContract(in.bytes, &accepted), "") << in.name;

@@ -45,19 +45,9 @@ std::string MergeCsvContract(const std::string& input, bool* accepted) {
   } catch (const std::exception& e) {
     return std::string("ParseCsvTable threw something other than CsvError: ") + e.what();
   }
-  try {
-    mc::CheckShardRuns(kMergeExperiment, text, shard, quick);
-    if (accepted) *accepted = true;
-  } catch (const std::invalid_argument& e) {
-    const std::string m = e.what();
-    if (m.rfind("runs.csv:", 0) != 0) return "error does not name runs.csv: " + m;
-    if (!OneLine(m)) return "error is not one line: " + m;
-  } catch (const std::exception& e) {
-    return std::string("not an invalid_argument: ") + e.what();
-  } catch (...) {
-    return "an exception that is not a std::exception";
-  }
-  return "";
+  return OneLineErrorNaming<std::invalid_argument>(
+      [&] { mc::CheckShardRuns(kMergeExperiment, text, shard, quick); },
+      "runs.csv:", "an invalid_argument", accepted);
 }
 
 }  // namespace cmglab::fuzz
