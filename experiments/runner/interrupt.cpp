@@ -37,11 +37,14 @@ sigset_t Signals() {
   for (pid_t c : r.children) ::kill(c, SIGTERM);
   size_t removed = 0;
   for (const auto& p : r.paths) {
-    // A worker thread may still be writing into the folder: retry until it is gone.
-    for (int attempt = 0; attempt < 20; ++attempt) {
+    // A worker thread may still be writing into the folder (remove_all then fails on a file it
+    // has just created): retry until it is gone, giving the writer 5 ms between attempts (at most
+    // 0.5 s; a loaded machine made 20 back-to-back attempts too few).
+    for (int attempt = 0; attempt < 100; ++attempt) {
       std::error_code ec;
       std::filesystem::remove_all(p, ec);
       if (!std::filesystem::exists(p, ec)) break;
+      ::usleep(5000);
     }
     ++removed;
   }
