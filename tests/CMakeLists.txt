@@ -45,6 +45,8 @@ cmglab_add_test(experiment_config_test experiment_config_test.cpp LIBS cmglab_ex
 cmglab_add_test(paper_claims_test paper_claims_test.cpp HOT LIBS cmglab_experiments)
 target_compile_definitions(experiment_config_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_compile_definitions(paper_claims_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+cmglab_add_test(evaluation_test evaluation_test.cpp LIBS cmglab_experiments)
+target_compile_definitions(evaluation_test PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 find_package(nlohmann_json REQUIRED)
 cmglab_add_test(cli_test cli_test.cpp LIBS cmglab_experiments nlohmann_json::nlohmann_json)
 target_compile_definitions(cli_test PRIVATE CMGLAB_BINARY="$<TARGET_FILE:cmglab>"

@@ -21,7 +21,7 @@ namespace cmglab::cli {
 namespace {
 struct RunArgs {
   std::string file, out;
-  bool quick = false, no_plots = false;
+  bool quick = false, no_plots = false, evaluation_only = false;
   int threads = 0, jobs = 0;
 };
 
@@ -87,11 +87,14 @@ Action AddReproduce(CLI::App& app) {
                    "reduced horizons and benchmark times (smoke test)", "--jobs", &a->jobs,
                    "experiments run at once, each in its own process (0: all of them; 1: one "
                    "after another); the results do not depend on it");
+  cmd->add_flag("--evaluation-only", a->evaluation_only,
+                "run no experiment: rebuild EVALUATION.md from the results already in --out and a "
+                "new benchmark pass");
   return [cmd, a]() -> int {
     if (!*cmd) return -1;
     std::vector<std::filesystem::path> files;
     for (const auto& e : std::filesystem::directory_iterator(SourceDir() / "experiments"))
-      if (e.path().extension() == ".toml") files.push_back(e.path());
+      if (e.path().extension() == ".toml" && !a->evaluation_only) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     Progress progress(3);
     ExperimentContext ctx{a->out, a->quick, !a->no_plots, nullptr};
