@@ -176,7 +176,24 @@ Config Config::Parse(const std::string& text, const std::string& name) {
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << name << ":" << e.source().begin.line << ":" << e.source().begin.column
-       << ": parse error: " << e.description();
+       << ": parse error: ";
+    // toml++ quotes the offending character as it is; a newline or another control character
+    // would break the one-line error contract, so it is written as an escape (\n, \x01, …).
+    for (const char ch : e.description()) {
+      const unsigned char u = static_cast<unsigned char>(ch);
+      if (ch == '\n') {
+        os << "\\n";
+      } else if (ch == '\r') {
+        os << "\\r";
+      } else if (ch == '\t') {
+        os << "\\t";
+      } else if (u < 0x20 || u == 0x7f) {
+        const char* hex = "0123456789abcdef";
+        os << "\\x" << hex[u >> 4] << hex[u & 15];
+      } else {
+        os << ch;
+      }
+    }
     throw ConfigError(os.str());
   }
   return c;
