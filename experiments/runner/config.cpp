@@ -167,6 +167,29 @@ ConfigTable ConfigTable::Table(const std::string& key, bool required) const {
   return ConfigTable(shared_, t, Full(key));
 }
 
+std::string EscapeControlCharacters(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char ch : text) {
+    const unsigned char u = static_cast<unsigned char>(ch);
+    if (ch == '\n') {
+      out += "\\n";
+    } else if (ch == '\r') {
+      out += "\\r";
+    } else if (ch == '\t') {
+      out += "\\t";
+    } else if (u < 0x20 || u == 0x7f) {
+      const char* hex = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4];
+      out += hex[u & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out;
+}
+
 Config Config::Parse(const std::string& text, const std::string& name) {
   Config c;
   c.shared_ = std::make_shared<ConfigTable::Shared>();
@@ -176,24 +199,7 @@ Config Config::Parse(const std::string& text, const std::string& name) {
   } catch (const toml::parse_error& e) {
     std::ostringstream os;
     os << name << ":" << e.source().begin.line << ":" << e.source().begin.column
-       << ": parse error: ";
-    // toml++ quotes the offending character as it is; a newline or another control character
-    // would break the one-line error contract, so it is written as an escape (\n, \x01, …).
-    for (const char ch : e.description()) {
-      const unsigned char u = static_cast<unsigned char>(ch);
-      if (ch == '\n') {
-        os << "\\n";
-      } else if (ch == '\r') {
-        os << "\\r";
-      } else if (ch == '\t') {
-        os << "\\t";
-      } else if (u < 0x20 || u == 0x7f) {
-        const char* hex = "0123456789abcdef";
-        os << "\\x" << hex[u >> 4] << hex[u & 15];
-      } else {
-        os << ch;
-      }
-    }
+       << ": parse error: " << e.description();  // ConfigError escapes what toml++ quotes
     throw ConfigError(os.str());
   }
   return c;

@@ -25,9 +25,14 @@ class node;
 
 namespace cmglab {
 
+// TEXT with every control character written as an escape (\n, \r, \t, \xNN), so that an error
+// quoting the input (a TOML string holding a newline, a character the parser saw) stays one line.
+std::string EscapeControlCharacters(const std::string& text);
+
 class ConfigError : public std::runtime_error {
  public:
-  using std::runtime_error::runtime_error;
+  explicit ConfigError(const std::string& what)
+      : std::runtime_error(EscapeControlCharacters(what)) {}
 };
 
 // Thrown by Finish() of a Config marked SetValidateOnly() once every key was read and valid: an
