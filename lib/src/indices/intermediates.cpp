@@ -34,17 +34,18 @@ void ComputeDeterminantData(IndexWorkspace<N>* ws) {
   ws->det_floored = std::max(ws->det, ws->det_tol);
 }
 
+namespace {
+
+// Eigenvectors of A (closed form, symmetric_eigen3.hpp), then each eigenvalue as the Rayleigh
+// quotient λ_k = x_kᵀ F Fᵀ x_k = ‖Fᵀx_k‖², computed from F rather than from the rounded A:
+// σ3 then carries an absolute error O(ε‖F‖), as an SVD of F would, instead of O(ε‖A‖/σ3).
+// Fills X, XtF and lambda, in descending order.
 template <int N>
-void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
-  const Kinematics<N>& K = ws->kin;
-  const int n = static_cast<int>(K.F.cols());
-  // Eigenvectors of A (closed form, symmetric_eigen3.hpp), then each eigenvalue as the Rayleigh
-  // quotient λ_k = x_kᵀ F Fᵀ x_k = ‖Fᵀx_k‖², computed from F rather than from the rounded A:
-  // σ3 then carries an absolute error O(ε‖F‖), as an SVD of F would, instead of O(ε‖A‖/σ3).
+inline void SortedEigenpairs(IndexWorkspace<N>* ws) {
   SymmetricEigen3 es;
-  es.Compute(K.A);
+  es.Compute(ws->kin.A);
   ws->X = es.vectors();
-  ws->XtF.noalias() = ws->X.transpose() * K.F;
+  ws->XtF.noalias() = ws->X.transpose() * ws->kin.F;
   for (int k = 0; k < 3; ++k) ws->lambda[k] = ws->XtF.row(k).squaredNorm();
   // Keep the order descending (Rayleigh quotients may swap within rounding of a repeated pair).
   auto order2 = [&](int i, int j) {
@@ -55,8 +56,13 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
     }
   };
   order2(0, 1), order2(1, 2), order2(0, 1);
-  // Groups of (numerically) repeated eigenvalues; group[k] is a label, members are contiguous.
-  int group[3] = {0, 0, 0};
+}
+
+// Groups of (numerically) repeated eigenvalues; group[k] is a label, members are contiguous.
+// σ_k is the square root of its group's mean eigenvalue, 0 below the resolution floor.
+template <int N>
+inline void GroupedSigmas(IndexWorkspace<N>* ws, int group[3]) {
+  group[0] = group[1] = group[2] = 0;
   for (int k = 1; k < 3; ++k) {
     group[k] =
         group[k - 1] + ((ws->lambda[k - 1] - ws->lambda[k]) > kGroupTolerance * ws->lambda[0]);
@@ -69,16 +75,72 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
       if (group[m] == group[k]) s += ws->lambda[m], ++c;
     mean_lambda[k] = s / c;
   }
-  const double lam_tol = 16 * kEps * K.A.norm();
+  const double lam_tol = 16 * kEps * ws->kin.A.norm();
   const double sigma_floor = std::sqrt(lam_tol);
   for (int k = 0; k < 3; ++k) {
     ws->sigma[k] = mean_lambda[k] > lam_tol ? std::sqrt(mean_lambda[k]) : 0.0;
     ws->sigma_floored[k] = std::max(ws->sigma[k], sigma_floor);
   }
   ws->sigma_singular = ws->sigma[2] == 0.0;
+}
+
+// Exact Hessian of eigenvalue m (a member of σ_k's group), added to d2sigma[k]:
+// λ_m,ij = x_mᵀ A,ij x_m + 2 Σ_{l∉C} (x_lᵀA,i x_m)(x_lᵀA,j x_m)/(λ_m − λ_l),
+// A,ii = 2(h_i h_iᵀ − f_i f_iᵀ), A,ij = 0 (i ≠ j).
+template <int N>
+inline void AddExactLambdaHessian(IndexWorkspace<N>* ws, const int group[3], int k, int m) {
+  MatN<N>& h = ws->d2sigma[k];
+  h.diagonal() +=
+      2.0 *
+      (ws->XtH.row(m).array().square() - ws->XtF.row(m).array().square()).matrix().transpose();
+  for (int l = 0; l < 3; ++l) {
+    if (group[l] == group[k]) continue;
+    ws->coupling =
+        -(ws->XtH.row(l).cwiseProduct(ws->XtF.row(m)) + ws->XtF.row(l).cwiseProduct(ws->XtH.row(m)))
+             .transpose();
+    h.noalias() +=
+        (2.0 / (ws->lambda[m] - ws->lambda[l])) * ws->coupling * ws->coupling.transpose();
+  }
+}
+
+// d2sigma[k] from the group mean of the members' Hessians; dsigma row k must still hold the
+// mean λ̄,i (not yet divided by 2σ).
+template <int N>
+inline void SigmaHessian(IndexWorkspace<N>* ws, const int group[3], int k, int members,
+                         HessianMode mode) {
+  MatN<N>& h = ws->d2sigma[k];
+  const int n = static_cast<int>(ws->kin.F.cols());
+  h.resize(n, n);
+  h.setZero();
+  const double se = ws->sigma_floored[k];
+  for (int m = 0; m < 3; ++m) {
+    if (group[m] != group[k]) continue;
+    if (mode == HessianMode::kExact) {
+      AddExactLambdaHessian(ws, group, k, m);
+    } else {
+      // Paper appendix: (σ_m),ii = −y_im x_mᵀ f_i = −(x_mᵀ f_i)²/σ_m, cross terms zero.
+      h.diagonal() -= (ws->XtF.row(m).array().square() / se).matrix().transpose();
+    }
+  }
+  h /= members;
+  if (mode == HessianMode::kExact) {
+    // σ,ij = λ,ij/(2σ) − λ,i λ,j/(4σ³)
+    h /= 2 * se;
+    h.noalias() -= (1.0 / (4 * se * se * se)) * ws->dsigma.row(k).transpose() * ws->dsigma.row(k);
+  }
+}
+
+}  // namespace
+
+template <int N>
+void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
+  SortedEigenpairs(ws);
+  int group[3];
+  GroupedSigmas(ws, group);
   if (order == Order::kValue) return;
 
-  ws->XtH.noalias() = ws->X.transpose() * K.H;
+  const int n = static_cast<int>(ws->kin.F.cols());
+  ws->XtH.noalias() = ws->X.transpose() * ws->kin.H;
   ws->dsigma.resize(3, n);
   ws->dsigma.setZero();
   for (int k : {0, 2}) {
@@ -91,40 +153,7 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
     }
     // dsigma row k holds Σ λ_m,i; make it the mean λ̄,i for now.
     ws->dsigma.row(k) /= members;
-    if (order == Order::kHessian) {
-      MatN<N>& h = ws->d2sigma[k];
-      h.resize(n, n);
-      h.setZero();
-      const double se = ws->sigma_floored[k];
-      for (int m = 0; m < 3; ++m) {
-        if (group[m] != group[k]) continue;
-        if (mode == HessianMode::kExact) {
-          // λ_m,ij = x_mᵀ A,ij x_m + 2 Σ_{l∉C} (x_lᵀA,i x_m)(x_lᵀA,j x_m)/(λ_m − λ_l),
-          // A,ii = 2(h_i h_iᵀ − f_i f_iᵀ), A,ij = 0 (i ≠ j).
-          h.diagonal() +=
-              2.0 *
-              (ws->XtH.row(m).array().square() - ws->XtF.row(m).array().square()).matrix().transpose();
-          for (int l = 0; l < 3; ++l) {
-            if (group[l] == group[k]) continue;
-            ws->coupling =
-                -(ws->XtH.row(l).cwiseProduct(ws->XtF.row(m)) + ws->XtF.row(l).cwiseProduct(ws->XtH.row(m)))
-                     .transpose();
-            h.noalias() +=
-                (2.0 / (ws->lambda[m] - ws->lambda[l])) * ws->coupling * ws->coupling.transpose();
-          }
-        } else {
-          // Paper appendix: (σ_m),ii = −y_im x_mᵀ f_i = −(x_mᵀ f_i)²/σ_m, cross terms zero.
-          h.diagonal() -= (ws->XtF.row(m).array().square() / se).matrix().transpose();
-        }
-      }
-      h /= members;
-      if (mode == HessianMode::kExact) {
-        // σ,ij = λ,ij/(2σ) − λ,i λ,j/(4σ³)
-        h /= 2 * se;
-        h.noalias() -=
-            (1.0 / (4 * se * se * se)) * ws->dsigma.row(k).transpose() * ws->dsigma.row(k);
-      }
-    }
+    if (order == Order::kHessian) SigmaHessian(ws, group, k, members, mode);
     ws->dsigma.row(k) /= 2 * ws->sigma_floored[k];  // σ,i = λ,i/(2σ)
   }
 }
