@@ -44,26 +44,28 @@ void FinitePairs(const std::vector<double>& x, const std::vector<double>& y, std
   for (size_t i = 0; i < x.size(); ++i)
     if (std::isfinite(x[i]) && std::isfinite(y[i])) a->push_back(x[i]), b->push_back(y[i]);
 }
-}  // namespace
 
-ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& ctx) {
-  const Settings s = Read(cfg, ctx);
+// The trajectory γ(t) = t·(√d1, …, √dN) at the `points` times t_start + k·dt: series.csv (t, γ,
+// σ1..σ3, det, every index) and each index's values.
+struct Series {
+  CsvWriter csv;
+  std::vector<std::vector<double>> values;  // values[j][k]: index j at point k
+};
+
+Series SampleTrajectory(const Settings& s, long points) {
   const int n = s.array.size();
   const ArrayModel<kDynamic> model(s.array);
   Eigen::VectorXd dir(n);
   for (int i = 0; i < n; ++i) dir[i] = std::sqrt(s.direction[i]);
-  const long points = std::lround((s.t_end - s.t_start) / s.dt) + 1;
-  Log(ctx, "index_comparison: " + std::to_string(points) + " configurations on " + s.array.name());
-
   std::vector<std::string> header = {"t"};
   for (int i = 1; i <= n; ++i) header.push_back("gamma" + std::to_string(i));
   for (const char* h : {"sigma1", "sigma2", "sigma3", "det"}) header.push_back(h);
   for (const auto& info : AllIndices()) header.push_back(info.name);
-  CsvWriter csv(header);
+  Series out{CsvWriter(header), {}};
 
   const size_t ni = AllIndices().size();
-  std::vector<std::vector<double>> values(ni);
-  std::vector<double> time, row;
+  out.values.resize(ni);
+  std::vector<double> row;
   IndexWorkspace<kDynamic> ws;
   IndexResult<kDynamic> r;
   for (long k = 0; k < points; ++k) {
@@ -77,65 +79,60 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
     row.push_back(r.det);
     for (size_t j = 0; j < ni; ++j) {
       EvaluateIndexOnKinematics<kDynamic>(AllIndices()[j].id, {}, Order::kValue, &ws, &r);
-      values[j].push_back(r.value);
+      out.values[j].push_back(r.value);
       row.push_back(r.value);
     }
-    time.push_back(t);
-    csv.Row(row);
+    out.csv.Row(row);
   }
+  return out;
+}
 
-  // Summary: range, correlation with V1 and ln V1, shared local maxima.
-  const std::vector<double>& v1 = values[0];
-  std::vector<double> ln_v1(v1.size());
-  for (size_t i = 0; i < v1.size(); ++i) ln_v1[i] = std::log(v1[i]);
-  const auto v1_peaks = stats::LocalMaxima(v1);
-  const long window = std::lround(s.peak_window / s.dt);
-  CsvWriter summary({"index", "description", "min", "max", "pearson_V1", "spearman_V1",
-                     "pearson_lnV1", "spearman_lnV1", "V1_peaks", "shared_peaks",
-                     "infinite_points"});
-  std::vector<std::vector<std::string>> md;
+// One summary row of index v: range, correlation with V1 and ln V1, V1 peaks it shares (a local
+// maximum of v within `window` points of one), points where it is infinite.
+std::vector<std::string> SummaryCells(const IndexInfo& info, const std::vector<double>& v,
+                                      const std::vector<double>& v1,
+                                      const std::vector<double>& ln_v1,
+                                      const std::vector<size_t>& v1_peaks, long window) {
+  long infinite = 0;
+  double mn = INFINITY, mx = -INFINITY;
+  for (double x : v) {
+    if (!std::isfinite(x)) {
+      ++infinite;
+      continue;
+    }
+    mn = std::min(mn, x), mx = std::max(mx, x);
+  }
   std::vector<double> a, b;
-  for (size_t j = 0; j < ni; ++j) {
-    const auto& v = values[j];
-    long infinite = 0;
-    double mn = INFINITY, mx = -INFINITY;
-    for (double x : v) {
-      if (!std::isfinite(x)) {
-        ++infinite;
-        continue;
-      }
-      mn = std::min(mn, x), mx = std::max(mx, x);
-    }
-    FinitePairs(v, v1, &a, &b);
-    const double p1 = stats::Pearson(a, b), s1 = stats::Spearman(a, b);
-    FinitePairs(v, ln_v1, &a, &b);
-    const double pl = stats::Pearson(a, b), sl = stats::Spearman(a, b);
-    const auto peaks = stats::LocalMaxima(v);
-    long shared = 0;
-    for (size_t p : v1_peaks) {
-      for (size_t q : peaks) {
-        if (std::labs(static_cast<long>(q) - static_cast<long>(p)) <= window) {
-          ++shared;
-          break;
-        }
+  FinitePairs(v, v1, &a, &b);
+  const double p1 = stats::Pearson(a, b), s1 = stats::Spearman(a, b);
+  FinitePairs(v, ln_v1, &a, &b);
+  const double pl = stats::Pearson(a, b), sl = stats::Spearman(a, b);
+  const auto peaks = stats::LocalMaxima(v);
+  long shared = 0;
+  for (size_t p : v1_peaks) {
+    for (size_t q : peaks) {
+      if (std::labs(static_cast<long>(q) - static_cast<long>(p)) <= window) {
+        ++shared;
+        break;
       }
     }
-    std::vector<std::string> cells = {AllIndices()[j].name,
-                                      AllIndices()[j].description,
-                                      FormatNumber(mn),
-                                      FormatNumber(mx),
-                                      FormatNumber(p1),
-                                      FormatNumber(s1),
-                                      FormatNumber(pl),
-                                      FormatNumber(sl),
-                                      std::to_string(v1_peaks.size()),
-                                      std::to_string(shared),
-                                      std::to_string(infinite)};
-    summary.RowMixed(cells);
-    md.push_back(cells);
   }
+  return {info.name,
+          info.description,
+          FormatNumber(mn),
+          FormatNumber(mx),
+          FormatNumber(p1),
+          FormatNumber(s1),
+          FormatNumber(pl),
+          FormatNumber(sl),
+          std::to_string(v1_peaks.size()),
+          std::to_string(shared),
+          std::to_string(infinite)};
+}
 
-  // The paper's claims about Fig. 2, as measured quantities (tests check them).
+// The paper's claims about Fig. 2, as measured quantities (tests check them).
+std::string MeasuredClaims(const std::vector<std::vector<double>>& values) {
+  const std::vector<double>& v1 = values[0];
   auto frac_below = [&](const std::vector<double>& x, const std::vector<double>& y) {
     long c = 0;
     for (size_t i = 0; i < x.size(); ++i) c += x[i] < y[i];
@@ -148,14 +145,16 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
          << "\n"
          << "- Pearson(V4, V5): " << FormatNumber(stats::Pearson(values[3], values[4]))
          << ", Spearman(V4, V5): " << FormatNumber(stats::Spearman(values[3], values[4])) << "\n";
+  return claims.str();
+}
 
-  StagedDirectory out(ctx.out_dir, "index_comparison");
-  out.WriteText("series.csv", csv.text());
-  out.WriteText("summary.csv", summary.text());
+std::string SummaryMarkdown(const Settings& s, long points,
+                            const std::vector<std::vector<std::string>>& md,
+                            const std::string& claims) {
   std::ostringstream mdt;
   mdt << "# Index comparison (paper §4.1, Fig. 2)\n\n"
       << "Array " << s.array.name() << ", gamma(t) = t * sqrt(" << s.direction[0];
-  for (int i = 1; i < n; ++i) mdt << ", " << s.direction[i];
+  for (int i = 1; i < s.array.size(); ++i) mdt << ", " << s.direction[i];
   mdt << "), t in [" << s.t_start << ", " << s.t_end << "], step " << s.dt << " (" << points
       << " points). Correlations over the trajectory; a V1 peak is shared when the index has a "
          "local maximum within "
@@ -165,8 +164,36 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
               "spearman_lnV1", "V1_peaks", "shared_peaks", "infinite_points"},
              md)
       << "\n## The paper's claims, measured\n\n"
-      << claims.str();
-  out.WriteText("summary.md", mdt.str());
+      << claims;
+  return mdt.str();
+}
+}  // namespace
+
+ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& ctx) {
+  const Settings s = Read(cfg, ctx);
+  const long points = std::lround((s.t_end - s.t_start) / s.dt) + 1;
+  Log(ctx, "index_comparison: " + std::to_string(points) + " configurations on " + s.array.name());
+  const Series series = SampleTrajectory(s, points);
+
+  // Summary: range, correlation with V1 and ln V1, shared local maxima.
+  const std::vector<double>& v1 = series.values[0];
+  std::vector<double> ln_v1(v1.size());
+  for (size_t i = 0; i < v1.size(); ++i) ln_v1[i] = std::log(v1[i]);
+  const auto v1_peaks = stats::LocalMaxima(v1);
+  const long window = std::lround(s.peak_window / s.dt);
+  CsvWriter summary({"index", "description", "min", "max", "pearson_V1", "spearman_V1",
+                     "pearson_lnV1", "spearman_lnV1", "V1_peaks", "shared_peaks",
+                     "infinite_points"});
+  std::vector<std::vector<std::string>> md;
+  for (size_t j = 0; j < AllIndices().size(); ++j) {
+    md.push_back(SummaryCells(AllIndices()[j], series.values[j], v1, ln_v1, v1_peaks, window));
+    summary.RowMixed(md.back());
+  }
+
+  StagedDirectory out(ctx.out_dir, "index_comparison");
+  out.WriteText("series.csv", series.csv.text());
+  out.WriteText("summary.csv", summary.text());
+  out.WriteText("summary.md", SummaryMarkdown(s, points, md, MeasuredClaims(series.values)));
   ExperimentReport rep{"index_comparison", out.final_path(), {}};
   if (ctx.plots) {
     const std::string why = RunPlotScript(
