@@ -68,8 +68,9 @@ TEST(SteeringBenchmarks, ConstXPinvReachesTheEllipticStateAndStalls) {
   const bench::ScoreRow r = RunScored(c, "pinv", &tr);
   // Gimbals 2 and 4 never move.
   double max_g24 = 0;
-  for (size_t k = 0; k < tr.t.size(); ++k)
-    max_g24 = std::max({max_g24, std::abs(tr.gamma[4 * k + 1]), std::abs(tr.gamma[4 * k + 3])});
+  for (size_t k = 0; k < tr.series.t.size(); ++k)
+    max_g24 = std::max(
+        {max_g24, std::abs(tr.series.gamma[4 * k + 1]), std::abs(tr.series.gamma[4 * k + 3])});
   EXPECT_LT(max_g24, 1e-9);
   // The elliptic state is reached and held to the end (stall, no jump through).
   const Eigen::Vector4d target(-90 * kDeg, 0, 90 * kDeg, 0);
@@ -77,11 +78,11 @@ TEST(SteeringBenchmarks, ConstXPinvReachesTheEllipticStateAndStalls) {
   EXPECT_LE(r.max_rate, 2.0 + 1e-12);
   EXPECT_TRUE(r.rate_limit_hit);
   // The torque stops being produced close to t = 1.2 s (|H| = 1.2 h at u = 1 h/s).
-  size_t first_miss = tr.t.size();
-  for (size_t k = 0; k < tr.t.size() && first_miss == tr.t.size(); ++k)
-    if (tr.torque_error[k] > 0.5) first_miss = k;
-  ASSERT_LT(first_miss, tr.t.size());
-  EXPECT_NEAR(tr.t[first_miss], 1.2, 0.05);
+  size_t first_miss = tr.series.t.size();
+  for (size_t k = 0; k < tr.series.t.size() && first_miss == tr.series.t.size(); ++k)
+    if (tr.series.torque_error[k] > 0.5) first_miss = k;
+  ASSERT_LT(first_miss, tr.series.t.size());
+  EXPECT_NEAR(tr.series.t[first_miss], 1.2, 0.05);
   EXPECT_TRUE(r.trapped);
   EXPECT_GT(r.trapped_time, 4.5);  // from ≈ 1.2 s to the end at 6 s
   EXPECT_LT(r.escape_time, 0);

@@ -10,8 +10,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "cmglab/util.hpp"
 #include "case_name.hpp"
+#include "cmglab/util.hpp"
 #include "experiment.hpp"
 #include "output.hpp"
 
@@ -67,8 +67,7 @@ void ReadAttitude(const ConfigTable& t, CaseSpec* c) {
     t.Fail(t.Has("servo") ? "servo" : "rate_limit_mode", e.what());
   }
   c->plant.servo.time_constant = t.Number("servo_time_constant", 0.005, Range::Positive());
-  c->plant.servo.step_tolerance =
-      t.Number("servo_step_tolerance", 1e-12, Range::Closed(0, 1e-3));
+  c->plant.servo.step_tolerance = t.Number("servo_step_tolerance", 1e-12, Range::Closed(0, 1e-3));
   std::string error;
   if (!c->plant.IsValid(&error)) t.Fail("servo", error);
   AttitudeRunOptions& o = c->attitude;
@@ -138,8 +137,8 @@ CaseSpec ReadCase(const ConfigTable& t, const std::string& name) {
       for (double f : f2)
         if (f < 0) t.Fail("frequency_squared", "entries must be >= 0");
       const Vec3 w(std::sqrt(f2[0]), std::sqrt(f2[1]), std::sqrt(f2[2]));
-      c.sinusoid =
-          TorqueProfile::Sinusoids(a, w, ToVec3(t.Numbers("phase", std::vector<double>{1, -1, 0}, 3)));
+      c.sinusoid = TorqueProfile::Sinusoids(
+          a, w, ToVec3(t.Numbers("phase", std::vector<double>{1, -1, 0}, 3)));
       break;
     }
     case CaseKind::kSpacecraftControl:
@@ -298,15 +297,19 @@ ExperimentReport RunSteeringBenchmarks(const Config& cfg, const ExperimentContex
       if (std::find(s.figure_laws.begin(), s.figure_laws.end(), law_name) != s.figure_laws.end()) {
         std::vector<std::string> sh = {"t",      "sigma3",       "torque_error",
                                        "u_norm", "max_abs_rate", "attitude_error_deg"};
-        for (int i = 1; i <= tr.n; ++i) sh.push_back("gamma" + std::to_string(i));
+        for (int i = 1; i <= tr.series.n; ++i) sh.push_back("gamma" + std::to_string(i));
         CsvWriter series(sh);
-        const double dt = tr.t.size() > 1 ? tr.t[1] - tr.t[0] : c.dt;
+        const double dt = tr.series.t.size() > 1 ? tr.series.t[1] - tr.series.t[0] : c.dt;
         const size_t stride = std::max<long>(1, std::lround(s.sample_every / dt));
         std::vector<double> row;
-        for (size_t k = 0; k < tr.t.size(); k += stride) {
-          row = {tr.t[k],      tr.sigma3[k],       tr.torque_error[k],
-                 tr.u_norm[k], tr.max_abs_rate[k], att ? tr.attitude_error_deg[k] : 0.0};
-          for (int i = 0; i < tr.n; ++i) row.push_back(tr.gamma[k * tr.n + i]);
+        for (size_t k = 0; k < tr.series.t.size(); k += stride) {
+          row = {tr.series.t[k],
+                 tr.series.sigma3[k],
+                 tr.series.torque_error[k],
+                 tr.series.u_norm[k],
+                 tr.series.max_abs_rate[k],
+                 att ? tr.series.attitude_error_deg[k] : 0.0};
+          for (int i = 0; i < tr.series.n; ++i) row.push_back(tr.series.gamma[k * tr.series.n + i]);
           series.Row(row);
         }
         out.WriteText("series_" + c.name + "_" + law_name + ".csv", series.text());

@@ -15,8 +15,7 @@
 #include <vector>
 
 #include "cmglab/array.hpp"
-#include "cmglab/sim/attitude_simulation.hpp"
-#include "cmglab/sim/torque_simulation.hpp"
+#include "cmglab/sim/scenario.hpp"
 #include "cmglab/steering/law.hpp"
 
 namespace cmglab {
@@ -55,21 +54,8 @@ struct Scoring {
   double escape_sigma3 = 0.15;    // escaped: σ3 back above this after the first encounter
 };
 
-// One row per step of a (case, law) run.
-struct Trace {
-  int n = 0;
-  double horizon = 0;  // s actually simulated
-  std::vector<double> t, torque_error, u_norm, sigma3, max_abs_rate;
-  std::vector<char> rate_limited;
-  std::vector<double> gamma;               // n per row
-  std::vector<double> attitude_error_deg;  // attitude cases only
-  double max_torque_error = 0, rms_torque_error = 0;
-  long fallback_steps = 0;
-  bool attitude = false;
-  double settling_time = -1, peak_attitude_error_deg = 0, momentum_drift = -1;
-  Eigen::VectorXd final_gamma;  // γ at the end of the horizon
-  double seconds = 0;
-};
+// One (case, law) run: the scenario engine's result, every row of the series one step.
+using Trace = ScenarioResult;
 
 struct ScoreRow {
   std::string case_name, law;
@@ -89,10 +75,11 @@ struct ScoreRow {
   double seconds = 0;
 };
 
-// Runs one (case, law); throws std::invalid_argument for options the plant rejects.
+// The scenario of one (case, law) over `duration` seconds.
+Scenario ToScenario(const CaseSpec& c, const LawOptions& law, double duration);
+// Runs one (case, law) (max_duration > 0 caps the case's duration); throws
+// std::invalid_argument for options the plant rejects.
 Trace RunBenchCase(const CaseSpec& c, const LawOptions& law, double max_duration);
-// σ3 of F at every row of the trace's γ (fills trace->sigma3).
-void FillSigma3(const Array& array, Trace* trace);
 ScoreRow Score(const CaseSpec& c, const std::string& law, const Trace& trace, const Scoring& s);
 // The type of the singular configuration γ ("elliptic", "hyperbolic", "degenerate"), or "" when
 // no classifier is compiled in (docs/benchmarks.md#scorecard).

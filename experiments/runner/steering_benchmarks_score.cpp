@@ -18,16 +18,17 @@ std::string SingularType(const Array& array, const Eigen::VectorXd& gamma) {
   return t == SingularityType::kNonsingular ? "" : ToString(t);
 }
 
-ScoreRow Score(const CaseSpec& c, const std::string& law, const Trace& tr, const Scoring& sc) {
+ScoreRow Score(const CaseSpec& c, const std::string& law, const Trace& result, const Scoring& sc) {
+  const ScenarioSeries& tr = result.series;
   ScoreRow r;
   r.case_name = c.name;
   r.law = law;
-  r.horizon = tr.horizon;
-  r.max_torque_error = tr.max_torque_error;
-  r.rms_torque_error = tr.rms_torque_error;
-  r.fallback_steps = tr.fallback_steps;
-  r.final_gamma = tr.final_gamma;
-  r.seconds = tr.seconds;
+  r.horizon = result.summary.horizon;
+  r.max_torque_error = result.summary.max_torque_error;
+  r.rms_torque_error = result.summary.rms_torque_error;
+  r.fallback_steps = result.summary.fallback_steps;
+  r.final_gamma = result.summary.final_gamma;
+  r.seconds = result.summary.seconds;
   const size_t rows = tr.t.size();
   const double dt = rows > 1 ? tr.t[1] - tr.t[0] : c.dt;
   // Trapped: the longest run of steps where the torque is not produced.
@@ -59,11 +60,11 @@ ScoreRow Score(const CaseSpec& c, const std::string& law, const Trace& tr, const
     const Eigen::Map<const Eigen::VectorXd> g(&tr.gamma[min_at * tr.n], tr.n);
     r.first_singular_type = SingularType(c.array, g);
   }
-  if (tr.attitude) {
-    r.settling_time = tr.settling_time;
-    r.peak_attitude_error_deg = tr.peak_attitude_error_deg;
+  if (const auto* a = std::get_if<AttitudeRunResult>(&result.detail)) {
+    r.settling_time = a->stats.settling_time;
+    r.peak_attitude_error_deg = a->stats.peak_attitude_error_deg;
     r.final_attitude_error_deg = tr.attitude_error_deg.empty() ? -1 : tr.attitude_error_deg.back();
-    r.momentum_drift = tr.momentum_drift;
+    r.momentum_drift = a->stats.momentum_drift;
   }
   return r;
 }

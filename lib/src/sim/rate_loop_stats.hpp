@@ -12,9 +12,10 @@ namespace cmglab::internal {
 class RateLoopStats {
  public:
   // One recorded row k at time t: condition number, ‖γ̇‖, tracking error ‖ω − ω^e‖, torque
-  // error and |L|. The first row sets the reference |L| of momentum_drift.
+  // error (N m; hw = I_wh Ω normalises it) and |L|. The first row sets the reference |L| of
+  // momentum_drift.
   void Add(long k, double t, double dt, double start_window, double cond, double rate_norm,
-           double err, double torque_err, double L, SpacecraftRunStats* s) {
+           double err, double torque_err, double hw, double L, SpacecraftRunStats* s) {
     if (k == 0) s->initial_momentum_norm = L;
     if (std::isfinite(cond)) {
       s->max_condition_number = std::max(s->max_condition_number, cond);
@@ -31,6 +32,8 @@ class RateLoopStats {
     s->max_tracking_error = std::max(s->max_tracking_error, err);
     s->final_tracking_error = err;
     s->max_torque_error = std::max(s->max_torque_error, torque_err);
+    const double normalised = torque_err / hw;
+    sum_torque_err2_ += normalised * normalised;
     if (s->initial_momentum_norm > 0)
       s->momentum_drift = std::max(
           s->momentum_drift, std::abs(L - s->initial_momentum_norm) / s->initial_momentum_norm);
@@ -41,10 +44,11 @@ class RateLoopStats {
     s->mean_condition_number = finite_cond_ ? sum_cond_ / finite_cond_ : 0;
     s->rms_tracking_error = std::sqrt(sum_err2_ / rows);
     s->mean_rate_norm = sum_rate_ / rows;
+    s->rms_normalised_torque_error = rows ? std::sqrt(sum_torque_err2_ / rows) : 0;
   }
 
  private:
-  double sum_cond_ = 0, sum_err2_ = 0, sum_rate_ = 0;
+  double sum_cond_ = 0, sum_err2_ = 0, sum_rate_ = 0, sum_torque_err2_ = 0;
   long finite_cond_ = 0;
 };
 

@@ -143,7 +143,7 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
     const double err = (x.omega - stage.omega_e).norm();
     const double torque_err = stage.law_ran ? hw * (r.torque - stage.u).norm() : 0.0;
     const double L = TotalAngularMomentum(m, stage.ws.state, x).norm();
-    stats.Add(k, t, dt, o.start_window, cond, rate_norm, err, torque_err, L, &s);
+    stats.Add(k, t, dt, o.start_window, cond, rate_norm, err, torque_err, hw, L, &s);
     if (stage.law_ran) {
       s.fallback_steps += r.diagnostics.fallback;
       s.b_indefinite_steps += r.diagnostics.b_indefinite;

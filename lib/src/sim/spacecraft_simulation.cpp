@@ -174,7 +174,7 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
     const double err = (omega - e1.omega_e).norm();
     const double torque_err = hw * (r.torque - e1.u).norm();
     const double L = AngularMomentum(m, ws.state, omega, e1.rates).norm();
-    stats.Add(k, t, dt, o.start_window, cond, rate_norm, err, torque_err, L, &s);
+    stats.Add(k, t, dt, o.start_window, cond, rate_norm, err, torque_err, hw, L, &s);
     s.fallback_steps += r.diagnostics.fallback;
     s.b_indefinite_steps += r.diagnostics.b_indefinite;
     s.rate_limited_steps += r.diagnostics.rate_limited;

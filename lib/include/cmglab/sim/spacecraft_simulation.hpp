@@ -166,6 +166,9 @@ struct SpacecraftRunStats {
   double max_tracking_error = 0, final_tracking_error = 0;
   // Largest |F γ̇_k − u_k| · I_wh Ω: torque asked of the law and not delivered (N m).
   double max_torque_error = 0;
+  // sqrt(mean_k (|F γ̇_k − u_k|)²): the torque error in units of I_wh Ω per second (as §4.2's),
+  // root mean square over the rows.
+  double rms_normalised_torque_error = 0;
   // max_k | |L_k| − |L_0| | / |L_0|, L as in dynamics/spacecraft.hpp (*). Conserved only by the
   // consistent model without τ_e; the γ̈ and τ_i choices and RK4 contribute to it.
   double momentum_drift = 0;

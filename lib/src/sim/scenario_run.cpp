@@ -1,0 +1,162 @@
+// RunScenario for one law (cmglab/sim/scenario.hpp): each plant's Run function, and the
+// conversion of its result into the summary and series every plant shares.
+#include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "cmglab/sim/scenario.hpp"
+
+namespace cmglab {
+
+namespace {
+
+// max_i |γ̇_i| of a row, and whether it reached `limit` (> 0).
+void PushRates(const Eigen::Ref<const Eigen::VectorXd>& rates, double limit, ScenarioSeries* s) {
+  const double m = rates.cwiseAbs().maxCoeff();
+  s->max_abs_rate.push_back(m);
+  s->rate_limited.push_back(limit > 0 && m >= limit * (1 - 1e-12));
+}
+
+// σ3 of F(γ) at every row: the square root of the smallest eigenvalue of A = F Fᵀ (clamped at 0).
+void FillSigma3(const Array& array, ScenarioSeries* s) {
+  const ArrayModel<kDynamic> model(array);
+  Kinematics<kDynamic> k;
+  const size_t rows = s->size();
+  s->sigma3.reserve(rows);
+  Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  for (size_t r = 0; r < rows; ++r) {
+    ComputeKinematics(
+        model, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(&s->gamma[r * s->n], s->n)), &k);
+    eig.compute(k.A, Eigen::EigenvaluesOnly);
+    s->sigma3.push_back(std::sqrt(std::max(0.0, eig.eigenvalues()[0])));
+  }
+}
+
+template <int N>
+void Convert(const TorqueRunResult& r, double limit, ScenarioResult* out) {
+  ScenarioSummary& m = out->summary;
+  m.steps = r.stats.steps;
+  m.max_torque_error = r.stats.max_torque_error;
+  m.rms_torque_error = r.stats.rms_torque_error;
+  m.fallback_steps = r.stats.fallback_steps;
+  m.final_gamma = r.stats.final_gamma;
+  m.seconds = r.stats.seconds;
+  ScenarioSeries& s = out->series;
+  for (const TorqueSample& x : r.samples) {
+    s.t.push_back(x.t);
+    s.torque_error.push_back(x.torque_error);
+    s.u_norm.push_back(x.uc.norm());
+    PushRates(x.rates, limit, &s);
+    for (int i = 0; i < s.n; ++i) s.gamma.push_back(x.gamma[i]);
+  }
+}
+
+template <int N>
+void Convert(const SpacecraftRunResult& r, const SpacecraftModel<N>& model, double limit,
+             ScenarioResult* out) {
+  const SpacecraftSeries& s = r.series;
+  const double hw = model.wheel_momentum();
+  ScenarioSummary& m = out->summary;
+  m.steps = r.stats.steps;
+  m.max_torque_error = r.stats.max_torque_error / hw;
+  m.rms_torque_error = r.stats.rms_normalised_torque_error;
+  m.fallback_steps = r.stats.fallback_steps;
+  m.momentum_drift = r.stats.momentum_drift;
+  m.final_gamma = r.stats.final_gamma;
+  m.seconds = r.stats.seconds;
+  ScenarioSeries& o = out->series;
+  Kinematics<N> k;
+  for (size_t row = 0; row < s.size(); ++row) {
+    o.t.push_back(s.t[row]);
+    const double err = s.torque_error[row] / hw;  // units of I_wh Ω per second
+    o.torque_error.push_back(err);
+    const Eigen::Map<const Eigen::VectorXd> g(&s.gamma[row * o.n], o.n);
+    const Eigen::Map<const Eigen::VectorXd> rates(&s.rates[row * o.n], o.n);
+    ComputeKinematics(model.array, VecN<N>(g), &k);
+    o.u_norm.push_back((k.F * VecN<N>(rates)).norm() + err);  // |u| ≤ |F γ̇| + err
+    PushRates(rates, limit, &o);
+    for (int i = 0; i < o.n; ++i) o.gamma.push_back(g[i]);
+  }
+}
+
+void Convert(const AttitudeRunResult& r, ScenarioResult* out) {
+  const AttitudeSeries& s = r.series;
+  ScenarioSummary& m = out->summary;
+  m.steps = r.stats.steps;
+  m.max_torque_error = r.stats.max_torque_error;
+  m.rms_torque_error = r.stats.rms_torque_error;
+  m.fallback_steps = r.stats.fallback_steps;
+  m.momentum_drift = r.stats.momentum_drift;
+  m.final_gamma = r.stats.final_gamma;
+  m.seconds = r.stats.seconds;
+  ScenarioSeries& o = out->series;
+  o.t = s.t;
+  o.torque_error = s.torque_error;
+  o.u_norm = s.u_norm;
+  o.gamma = s.gamma;
+  o.attitude_error_deg = s.attitude_error_deg;
+  for (size_t k = 0; k < s.size(); ++k) {
+    o.max_abs_rate.push_back(
+        Eigen::Map<const Eigen::VectorXd>(&s.rates[k * o.n], o.n).cwiseAbs().maxCoeff());
+    o.rate_limited.push_back(s.rate_limited[k]);
+  }
+}
+
+}  // namespace
+
+template <int N>
+ScenarioResult RunScenario(const Scenario& s, const SteeringLaw<N>& law) {
+  if (std::string e = ValidateScenario(s); !e.empty()) throw std::invalid_argument(e);
+  if (N != kDynamic && s.array.size() != N)
+    throw std::invalid_argument("scenario: a " + std::to_string(N) + "-CMG law for a " +
+                                std::to_string(s.array.size()) + "-CMG array");
+  const bool attitude = std::holds_alternative<AttitudeManeuverPlant>(s.plant);
+  if (!attitude && s.rate_limit > 0 && law.options().rate_limit != s.rate_limit &&
+      law.options().rate_limit == 0)
+    throw std::invalid_argument(
+        "scenario: rate_limit: with a law made by the caller, set the limit in its options "
+        "(LawOptions::rate_limit)");
+  const int n = s.array.size();
+  const VecN<N> g0 = s.gamma0.size() ? s.gamma0 : Eigen::VectorXd::Zero(n);
+  const bool record = s.recording.series;
+  ScenarioResult out;
+  out.plant = PlantName(s.plant);
+  out.law = law.options();
+  out.series.n = n;
+  const double limit = law.options().rate_limit;
+  if (const auto* p = std::get_if<GimbalKinematicsPlant>(&s.plant)) {
+    const ArrayModel<N> model(s.array);
+    TorqueRunOptions run = p->run;
+    run.dt = s.dt, run.duration = s.duration;
+    run.sample_stride = static_cast<int>(s.recording.stride);
+    run.record = record;
+    auto r = RunTorqueGeneration<N>(law, model, g0, s.command, run);
+    Convert<N>(r, limit, &out);
+    out.detail = std::move(r);
+  } else if (const auto* p = std::get_if<RateLoopPlant>(&s.plant)) {
+    const SpacecraftModel<N> model(s.array, p->params, p->external_torque);
+    SpacecraftRunOptions run = p->run;
+    run.dt = s.dt, run.duration = s.duration, run.record = record;
+    run.control.reference = s.command;
+    auto r = RunRateControl<N>(law, model, g0, p->omega0, run);
+    Convert<N>(r, model, limit, &out);
+    out.detail = std::move(r);
+  } else {
+    const auto& a = std::get<AttitudeManeuverPlant>(s.plant);
+    const SpacecraftModel<N> model = MakeAttitudeModel<N>(s.array, a.plant);
+    AttitudeRunOptions run = a.run;
+    run.dt = s.dt, run.duration = s.duration, run.rate_limit = s.rate_limit, run.record = record;
+    auto r = RunAttitudeManeuver<N>(law, model, a.plant, g0, run);
+    Convert(r, &out);
+    out.detail = std::move(r);
+  }
+  out.summary.horizon = static_cast<double>(out.summary.steps) * s.dt;
+  if (record) FillSigma3(s.array, &out.series);
+  return out;
+}
+
+template ScenarioResult RunScenario<4>(const Scenario&, const SteeringLaw<4>&);
+template ScenarioResult RunScenario<kDynamic>(const Scenario&, const SteeringLaw<kDynamic>&);
+
+}  // namespace cmglab
