@@ -95,6 +95,7 @@ gtest_discover_tests(interrupt_test PROPERTIES LABELS crash TIMEOUT 120)
 # Spacecraft rate control with CMGs (paper §2.2, §4.3): dynamics, hot path, experiment, claims.
 cmglab_add_test(spacecraft_dynamics_test spacecraft_dynamics_test.cpp)
 cmglab_add_test(torque_profile_test torque_profile_test.cpp)
+cmglab_add_test(scenario_test scenario_test.cpp)
 # Series rows carry the peaks of the steps they stand for (figures agree with the summaries).
 cmglab_add_test(torque_series_peak_test torque_series_peak_test.cpp)
 cmglab_add_test(monte_carlo_draws_test monte_carlo_draws_test.cpp)
@@ -124,6 +125,14 @@ add_test(NAME docs_links
          COMMAND ${CMGLAB_DOCS_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/docs_links_test.py
                  --root ${PROJECT_SOURCE_DIR})
 set_tests_properties(docs_links PROPERTIES LABELS docs)
+
+# Size limits (issue 9): no C++ function over 80 lines, no source file over 400, under lib/,
+# solvers/, experiments/, python/src/, benchmarks/. Python script with a self-test on synthetic
+# sources; prints path:line, name and length of each offender.
+add_test(NAME function_length
+         COMMAND ${CMGLAB_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/tools/check_function_length.py
+                 --root ${PROJECT_SOURCE_DIR})
+set_tests_properties(function_length PROPERTIES LABELS docs)
 
 # The installed CMake package (cmake/cmglab_install.cmake): install to a temporary prefix, build
 # tests/consumer against it and run it. Needs the whole build (cmake --install installs it all).

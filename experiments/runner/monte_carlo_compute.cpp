@@ -9,6 +9,7 @@
 #include <thread>
 
 #include "cmglab/indices/index.hpp"
+#include "cmglab/sim/scenario.hpp"
 #include "monte_carlo_internal.hpp"
 #include "output.hpp"
 
@@ -16,15 +17,10 @@ namespace cmglab::mc::internal {
 
 namespace {
 
-template <int N>
 RunRecord RunOne(const Settings& s, const LawOptions& o, const RunStart& start,
                  const TorqueProfile& torque) {
-  const ArrayModel<N> model(s.array);
-  const auto law = MakeSteeringLaw<N>(o);
-  const VecN<N> g0 = start.gamma0;
-  const TorqueRunResult res = RunTorqueGeneration<N>(
-      *law, model, g0, [&torque](double t) { return torque(t); }, s.sim);
-  const TorqueRunStats& st = res.stats;
+  const ScenarioResult res = RunScenario(TorqueScenario(s.array, start.gamma0, torque, o, s.sim));
+  const TorqueRunStats& st = std::get<TorqueRunResult>(res.detail).stats;
   RunRecord r;
   r.max_torque_error = st.max_torque_error;
   r.rms_torque_error = st.rms_torque_error;
@@ -66,9 +62,7 @@ Table Compute(const Settings& s, const std::vector<long>& mine, int threads,
       const long r = mine[i / cases];
       const size_t c = i % cases;
       try {
-        t.At(c, r) = s.array.size() == 4
-                         ? RunOne<4>(s, s.cases[c].second, t.starts[r], torque[r])
-                         : RunOne<kDynamic>(s, s.cases[c].second, t.starts[r], torque[r]);
+        t.At(c, r) = RunOne(s, s.cases[c].second, t.starts[r], torque[r]);
       } catch (...) {
         std::lock_guard<std::mutex> lock(mutex);
         if (i < error_item) error_item = i, error = std::current_exception();

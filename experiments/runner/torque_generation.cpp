@@ -5,10 +5,10 @@
 #include <numbers>
 #include <sstream>
 
-#include "cmglab/sim/torque_simulation.hpp"
-#include "cmglab/util.hpp"
 #include "case_name.hpp"
 #include "case_pool.hpp"
+#include "cmglab/sim/scenario.hpp"
+#include "cmglab/util.hpp"
 #include "experiment.hpp"
 #include "output.hpp"
 
@@ -72,134 +72,139 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
   return s;
 }
 
-// *effective: the law's own options (a solver back-end uses the exact Hessian whatever the case).
-template <int N>
-TorqueRunResult RunCase(const Array& array, const LawOptions& o, const Settings& s,
-                        LawOptions* effective) {
-  const ArrayModel<N> model(array);
-  const auto law = MakeSteeringLaw<N>(o);
-  *effective = law->options();
-  const VecN<N> g0 = s.gamma0;
-  TorqueRunOptions run = s.run;
+// The scenario of one case (cmglab/sim/scenario.hpp): the gimbal-kinematics plant, u^c, explicit
+// Euler; a solver back-end's cases over its own horizon if the TOML gives one.
+Scenario CaseScenario(const Settings& s, const std::string& name, const LawOptions& o) {
+  Scenario sc = TorqueScenario(s.array, s.gamma0, s.torque, o, s.run);
+  sc.name = name;
   if (const auto it = s.backend_duration.find(o.backend); it != s.backend_duration.end())
-    run.duration = it->second;
-  return RunTorqueGeneration<N>(*law, model, g0, s.torque, run);
+    sc.duration = it->second;
+  return sc;
 }
 
-}  // namespace
+// The typed result of the experiment: every case's run, in case order.
+struct CaseRun {
+  std::string name;
+  LawOptions options;
+  LawOptions effective;  // the law's own options (a back-end uses the exact Hessian)
+  TorqueRunResult result;
+};
 
-ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const ExperimentContext& ctx) {
-  const Settings s = Read(cfg, ctx);
-  const int n = s.array.size();
-  std::vector<std::string> series_header = {"t"};
-  for (int i = 1; i <= n; ++i) series_header.push_back("gamma" + std::to_string(i));
-  for (int i = 1; i <= n; ++i) series_header.push_back("rate" + std::to_string(i));
+// Every case, concurrently (a back-end that is not thread-safe, Ipopt, one case at a time;
+// case_pool.hpp), into its own slot: the same bits for any thread count.
+std::vector<CaseRun> Compute(const Settings& s, const ExperimentContext& ctx) {
+  return RunCasesConcurrently<CaseRun>(
+      s.cases.size(), ctx.threads,
+      [&](size_t i) { return !SteeringBackendIsThreadSafe(s.cases[i].second.backend); },
+      [&](size_t i) {
+        const auto& [name, o] = s.cases[i];
+        ScenarioResult r = RunScenario(CaseScenario(s, name, o));
+        return CaseRun{name, o, r.law, std::get<TorqueRunResult>(std::move(r.detail))};
+      });
+}
+
+// ---- Writers -------------------------------------------------------------------------------
+
+std::string SeriesCsv(const TorqueRunResult& r, int n) {
+  std::vector<std::string> header = {"t"};
+  for (int i = 1; i <= n; ++i) header.push_back("gamma" + std::to_string(i));
+  for (int i = 1; i <= n; ++i) header.push_back("rate" + std::to_string(i));
   // peak_*: the maxima over the steps a row stands for (t … t + sample_every): the figures plot
   // them, so a plotted peak is the summary's peak.
   for (const char* h : {"uc1", "uc2", "uc3", "torque_error", "condition_number", "index_value",
                         "peak_torque_error", "peak_condition_number"})
-    series_header.push_back(h);
-  std::vector<std::string> sum_header = {"case",
-                                         "law",
-                                         "index",
-                                         "hessian",
-                                         "backend",
-                                         "max_torque_error",
-                                         "rms_torque_error",
-                                         "max_condition_number",
-                                         "mean_condition_number",
-                                         "max_rate_norm",
-                                         "min_sigma3",
-                                         "max_index_value"};
-  for (int i = 1; i <= n; ++i) sum_header.push_back("final_gamma" + std::to_string(i));
-  for (const char* h : {"b_indefinite_steps", "b_modified_steps", "limited_steps", "fallback_steps",
+    header.push_back(h);
+  CsvWriter series(header);
+  std::vector<double> row;
+  for (const auto& smp : r.samples) {
+    row.assign(1, smp.t);
+    for (int i = 0; i < n; ++i) row.push_back(smp.gamma[i]);
+    for (int i = 0; i < n; ++i) row.push_back(smp.rates[i]);
+    for (int i = 0; i < 3; ++i) row.push_back(smp.uc[i]);
+    row.push_back(smp.torque_error);
+    row.push_back(smp.condition_number);
+    row.push_back(smp.index_value);
+    row.push_back(smp.peak_torque_error);
+    row.push_back(smp.peak_condition_number);
+    series.Row(row);
+  }
+  return series.text();
+}
+
+std::vector<std::string> SummaryHeader(int n) {
+  std::vector<std::string> h = {"case",
+                                "law",
+                                "index",
+                                "hessian",
+                                "backend",
+                                "max_torque_error",
+                                "rms_torque_error",
+                                "max_condition_number",
+                                "mean_condition_number",
+                                "max_rate_norm",
+                                "min_sigma3",
+                                "max_index_value"};
+  for (int i = 1; i <= n; ++i) h.push_back("final_gamma" + std::to_string(i));
+  for (const char* c : {"b_indefinite_steps", "b_modified_steps", "limited_steps", "fallback_steps",
                         "infinite_steps", "steps", "excess_error_steps", "excess_error_episodes",
                         "excess_error_ill_conditioned_steps", "fraction_favourable", "ns_per_step",
                         "mean_solve_us", "max_rate_deviation", "singular_encounters",
                         "elliptic_encounters", "hyperbolic_encounters", "degenerate_encounters"})
-    sum_header.push_back(h);
-  CsvWriter summary(sum_header);
-  std::vector<std::vector<std::string>> md;
+    h.push_back(c);
+  return h;
+}
 
-  StagedDirectory out(ctx.out_dir, "torque_generation");
-  std::vector<std::string> ran;
-  // Every case first, concurrently (a back-end that is not thread-safe, Ipopt, one case at a
-  // time; case_pool.hpp), then the files in case order: the same bits for any thread count.
-  struct CaseRun {
-    TorqueRunResult result;
-    LawOptions effective;
-  };
-  const std::vector<CaseRun> runs = RunCasesConcurrently<CaseRun>(
-      s.cases.size(), ctx.threads,
-      [&](size_t i) { return !SteeringBackendIsThreadSafe(s.cases[i].second.backend); },
-      [&](size_t i) {
-        CaseRun c;
-        const LawOptions& o = s.cases[i].second;
-        c.result = n == 4 ? RunCase<4>(s.array, o, s, &c.effective)
-                          : RunCase<kDynamic>(s.array, o, s, &c.effective);
-        return c;
-      });
-  for (size_t ci = 0; ci < s.cases.size(); ++ci) {
-    const auto& [name, o] = s.cases[ci];
-    const LawOptions& eff = runs[ci].effective;
-    const TorqueRunResult& r = runs[ci].result;
-    const TorqueRunStats& st = r.stats;
-    CsvWriter series(series_header);
-    std::vector<double> row;
-    for (const auto& smp : r.samples) {
-      row.assign(1, smp.t);
-      for (int i = 0; i < n; ++i) row.push_back(smp.gamma[i]);
-      for (int i = 0; i < n; ++i) row.push_back(smp.rates[i]);
-      for (int i = 0; i < 3; ++i) row.push_back(smp.uc[i]);
-      row.push_back(smp.torque_error);
-      row.push_back(smp.condition_number);
-      row.push_back(smp.index_value);
-      row.push_back(smp.peak_torque_error);
-      row.push_back(smp.peak_condition_number);
-      series.Row(row);
-    }
-    out.WriteText("series_" + name + ".csv", series.text());
-    const double ns = st.steps ? 1e9 * st.seconds / st.steps : 0;
-    std::vector<std::string> cells = {name,
-                                      o.law,
-                                      o.law == "lee" ? ToString(o.index) : "",
-                                      o.law == "lee" ? ToString(eff.hessian) : "",
-                                      o.backend,
-                                      FormatNumber(st.max_torque_error),
-                                      FormatNumber(st.rms_torque_error),
-                                      FormatNumber(st.max_condition_number),
-                                      FormatNumber(st.mean_condition_number),
-                                      FormatNumber(st.max_rate_norm),
-                                      FormatNumber(st.min_sigma3),
-                                      FormatNumber(st.max_index_value)};
-    for (int i = 0; i < n; ++i) cells.push_back(FormatNumber(st.final_gamma[i]));
-    for (long v : {st.b_indefinite_steps, st.b_modified_steps, st.limited_steps, st.fallback_steps,
-                   st.nonfinite_steps, st.steps})
-      cells.push_back(std::to_string(v));
-    for (long v : {st.excess_error_steps, st.excess_error_episodes,
-                   st.excess_error_ill_conditioned_steps})
-      cells.push_back(std::to_string(v));
-    cells.push_back(FormatNumber(st.fraction_favourable));
-    cells.push_back(FormatNumber(std::round(ns)));
-    const double solve_us = st.solver_steps ? st.solver_time_us / st.solver_steps : 0;
-    cells.push_back(FormatNumber(std::round(100 * solve_us) / 100));
-    cells.push_back(FormatNumber(st.max_solver_deviation));
-    for (long v : {st.encounters, st.elliptic_encounters, st.hyperbolic_encounters,
-                   st.degenerate_encounters})
-      cells.push_back(std::to_string(v));
-    summary.RowMixed(cells);
-    md.push_back(cells);
-    ran.push_back(name);
-    std::ostringstream line;
-    line << "torque_generation: " << name << ": max torque error " << st.max_torque_error
-         << ", max condition number " << st.max_condition_number << ", " << std::lround(ns)
-         << " ns/step";
-    if (st.solver_steps > 0)
-      line << ", " << st.solver_fallback_steps << " solver fallbacks in " << st.steps << " steps, "
-           << solve_us << " us/solve";
-    Log(ctx, line.str());
-  }
-  out.WriteText("summary.csv", summary.text());
+double NsPerStep(const TorqueRunStats& st) { return st.steps ? 1e9 * st.seconds / st.steps : 0; }
+double MeanSolveUs(const TorqueRunStats& st) {
+  return st.solver_steps ? st.solver_time_us / st.solver_steps : 0;
+}
+
+std::vector<std::string> SummaryCells(const CaseRun& c, int n) {
+  const LawOptions& o = c.options;
+  const TorqueRunStats& st = c.result.stats;
+  std::vector<std::string> cells = {c.name,
+                                    o.law,
+                                    o.law == "lee" ? ToString(o.index) : "",
+                                    o.law == "lee" ? ToString(c.effective.hessian) : "",
+                                    o.backend,
+                                    FormatNumber(st.max_torque_error),
+                                    FormatNumber(st.rms_torque_error),
+                                    FormatNumber(st.max_condition_number),
+                                    FormatNumber(st.mean_condition_number),
+                                    FormatNumber(st.max_rate_norm),
+                                    FormatNumber(st.min_sigma3),
+                                    FormatNumber(st.max_index_value)};
+  for (int i = 0; i < n; ++i) cells.push_back(FormatNumber(st.final_gamma[i]));
+  for (long v : {st.b_indefinite_steps, st.b_modified_steps, st.limited_steps, st.fallback_steps,
+                 st.nonfinite_steps, st.steps})
+    cells.push_back(std::to_string(v));
+  for (long v :
+       {st.excess_error_steps, st.excess_error_episodes, st.excess_error_ill_conditioned_steps})
+    cells.push_back(std::to_string(v));
+  cells.push_back(FormatNumber(st.fraction_favourable));
+  cells.push_back(FormatNumber(std::round(NsPerStep(st))));
+  cells.push_back(FormatNumber(std::round(100 * MeanSolveUs(st)) / 100));
+  cells.push_back(FormatNumber(st.max_solver_deviation));
+  for (long v :
+       {st.encounters, st.elliptic_encounters, st.hyperbolic_encounters, st.degenerate_encounters})
+    cells.push_back(std::to_string(v));
+  return cells;
+}
+
+void LogCase(const ExperimentContext& ctx, const CaseRun& c) {
+  const TorqueRunStats& st = c.result.stats;
+  std::ostringstream line;
+  line << "torque_generation: " << c.name << ": max torque error " << st.max_torque_error
+       << ", max condition number " << st.max_condition_number << ", " << std::lround(NsPerStep(st))
+       << " ns/step";
+  if (st.solver_steps > 0)
+    line << ", " << st.solver_fallback_steps << " solver fallbacks in " << st.steps << " steps, "
+         << MeanSolveUs(st) << " us/solve";
+  Log(ctx, line.str());
+}
+
+std::string SummaryMarkdown(const Settings& s, const std::vector<std::string>& header,
+                            const std::vector<std::vector<std::string>>& rows) {
   std::ostringstream mdt;
   mdt << "# Torque generation (paper §4.2, Figs. 3–4)\n\n"
       << "Array " << s.array.name() << ", explicit Euler dt = " << s.run.dt << " over "
@@ -221,26 +226,52 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
          "machine that ran it (not reproducible bit for bit; everything else is).\n";
   for (const auto& [b, d] : s.backend_duration)
     mdt << "\nCases of back-end " << b << " run for " << d << " s (steps column).\n";
-  mdt << "\n" << MarkdownTable(sum_header, md);
+  mdt << "\n" << MarkdownTable(header, rows);
   if (!s.skipped.empty()) {
     mdt << "\nSkipped cases:\n";
     for (const auto& k : s.skipped) mdt << "- " << k << "\n";
   }
-  out.WriteText("summary.md", mdt.str());
+  return mdt.str();
+}
+
+// The figures (plots/torque_generation.py) of the cases that ran; a note if they are not drawn.
+void DrawFigures(const Settings& s, const std::vector<std::string>& ran, const StagedDirectory& out,
+                 ExperimentReport* rep) {
+  auto present = [&](const std::vector<std::string>& want) {
+    std::vector<std::string> v;
+    for (const auto& w : want)
+      if (std::find(ran.begin(), ran.end(), w) != ran.end()) v.push_back(w);
+    return v;
+  };
+  const std::string why = RunPlotScript(
+      SourceDir() / "experiments" / "plots" / "torque_generation.py",
+      {out.staging().string(), Join(present(s.fig3)), Join(present(s.fig4)), Join(ran)});
+  if (!why.empty()) rep->notes.push_back(why);
+}
+
+}  // namespace
+
+ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const ExperimentContext& ctx) {
+  const Settings s = Read(cfg, ctx);
+  const int n = s.array.size();
+  StagedDirectory out(ctx.out_dir, "torque_generation");
+  const std::vector<CaseRun> runs = Compute(s, ctx);
+  const std::vector<std::string> header = SummaryHeader(n);
+  CsvWriter summary(header);
+  std::vector<std::vector<std::string>> md;
+  std::vector<std::string> ran;
+  for (const CaseRun& c : runs) {
+    out.WriteText("series_" + c.name + ".csv", SeriesCsv(c.result, n));
+    md.push_back(SummaryCells(c, n));
+    summary.RowMixed(md.back());
+    ran.push_back(c.name);
+    LogCase(ctx, c);
+  }
+  out.WriteText("summary.csv", summary.text());
+  out.WriteText("summary.md", SummaryMarkdown(s, header, md));
   ExperimentReport rep{"torque_generation", out.final_path(), {}};
   for (const auto& k : s.skipped) rep.notes.push_back("skipped case " + k);
-  if (ctx.plots) {
-    auto present = [&](const std::vector<std::string>& want) {
-      std::vector<std::string> v;
-      for (const auto& w : want)
-        if (std::find(ran.begin(), ran.end(), w) != ran.end()) v.push_back(w);
-      return v;
-    };
-    const std::string why = RunPlotScript(
-        SourceDir() / "experiments" / "plots" / "torque_generation.py",
-        {out.staging().string(), Join(present(s.fig3)), Join(present(s.fig4)), Join(ran)});
-    if (!why.empty()) rep.notes.push_back(why);
-  }
+  if (ctx.plots) DrawFigures(s, ran, out, &rep);
   out.Commit();
   return rep;
 }

@@ -3,25 +3,16 @@
 #include <algorithm>
 #include <stdexcept>
 
-namespace cmglab {
+#include "cmglab/sim/scenario.hpp"
 
-namespace {
-template <int N>
-SpacecraftRunResult RunCase(const RateControlCase& c, const LawOptions& o,
-                            const Eigen::VectorXd& gamma0, bool record) {
-  const SpacecraftModel<N> model(c.array, c.params, c.external_torque);
-  const auto law = MakeSteeringLaw<N>(o);
-  SpacecraftRunOptions ro = c.run;
-  ro.record = record;
-  const VecN<N> g0 = gamma0;
-  return RunRateControl<N>(*law, model, g0, c.omega0, ro);
-}
-}  // namespace
+namespace cmglab {
 
 SpacecraftRunResult RunRateControlCase(const RateControlCase& c, const LawOptions& law,
                                        const Eigen::VectorXd& gamma0, bool record) {
-  return c.array.size() == 4 ? RunCase<4>(c, law, gamma0, record)
-                             : RunCase<kDynamic>(c, law, gamma0, record);
+  RateLoopPlant plant{c.params, c.external_torque, c.omega0, c.run};
+  plant.run.record = record;
+  ScenarioResult r = RunScenario(RateLoopScenario(c.array, gamma0, std::move(plant), law));
+  return std::get<SpacecraftRunResult>(std::move(r.detail));
 }
 
 std::string ToString(RhoSweepCriterion c) {

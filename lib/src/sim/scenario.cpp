@@ -2,8 +2,11 @@
 // dispatch to the fixed- or dynamic-size run (scenario_run.cpp).
 #include "cmglab/sim/scenario.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
+
+#include "cmglab/util.hpp"
 
 namespace cmglab {
 
@@ -49,6 +52,38 @@ Scenario PaperRateLoopScenario() {
   s.integrator = Integrator::kRK4;
   s.dt = 0.1;
   s.duration = 200;
+  return s;
+}
+
+Scenario TorqueScenario(const Array& array, const Eigen::VectorXd& gamma0,
+                        const TorqueProfile& command, const LawOptions& law,
+                        const TorqueRunOptions& run) {
+  Scenario s;
+  s.array = array;
+  s.gamma0 = gamma0;
+  s.plant = GimbalKinematicsPlant{run};
+  s.command = command;
+  s.law = law;
+  s.integrator = Integrator::kExplicitEuler;
+  s.dt = run.dt;
+  s.duration = run.duration;
+  s.recording.series = run.record;
+  s.recording.stride = run.sample_stride;
+  return s;
+}
+
+Scenario RateLoopScenario(const Array& array, const Eigen::VectorXd& gamma0, RateLoopPlant plant,
+                          const LawOptions& law) {
+  Scenario s;
+  s.array = array;
+  s.gamma0 = gamma0;
+  s.command = plant.run.control.reference;
+  s.law = law;
+  s.integrator = Integrator::kRK4;
+  s.dt = plant.run.dt;
+  s.duration = plant.run.duration;
+  s.recording.series = plant.run.record;
+  s.plant = std::move(plant);
   return s;
 }
 
@@ -103,6 +138,13 @@ std::string ValidateScenario(const Scenario& s) {
   if (!(s.rate_limit >= 0) || !std::isfinite(s.rate_limit))
     return Where(s) + "rate_limit: must be a finite number >= 0";
   if (std::string e = CheckPlant(s); !e.empty()) return Where(s) + e;
+  if (FindSteeringLaw(s.law.law) == nullptr)
+    return Where(s) + "law: unknown steering law '" + s.law.law +
+           "' (known: " + Join(SteeringLawNames(), ", ") + ")";
+  const std::vector<std::string> backends = KnownSteeringBackendNames();
+  if (std::find(backends.begin(), backends.end(), s.law.backend) == backends.end())
+    return Where(s) + "law: unknown back-end '" + s.law.backend +
+           "' (known: " + Join(backends, ", ") + ")";
   if (std::string e; !s.law.IsValid(&e)) return Where(s) + "law: " + e;
   return "";
 }

@@ -106,6 +106,15 @@ struct Scenario {
 // sin((0.1, 0.2, 0.3) t), RK4, Δt = 0.1 s, 200 s). The law is LawOptions' default (lee, V3).
 Scenario PaperTorqueScenario();
 Scenario PaperRateLoopScenario();
+// The kinematics-plant scenario of a TorqueRunOptions: its dt, duration, sample_stride (as
+// recording.stride), record and thresholds, explicit Euler, no scenario rate limit.
+Scenario TorqueScenario(const Array& array, const Eigen::VectorXd& gamma0,
+                        const TorqueProfile& command, const LawOptions& law,
+                        const TorqueRunOptions& run);
+// The rate-loop scenario of a plant (its run's dt, duration and record), the command ω^e taken
+// from plant.run.control.reference, RK4, no scenario rate limit.
+Scenario RateLoopScenario(const Array& array, const Eigen::VectorXd& gamma0, RateLoopPlant plant,
+                          const LawOptions& law);
 
 // Empty string if the scenario can run, else one line naming the field and what is wrong: the
 // number of angles, a non-finite angle, dt or duration, more than 1e8 steps, an integrator the
