@@ -1,19 +1,20 @@
 // Experiment "steering_benchmarks" (docs/benchmarks.md): every law of `laws` on every case of
 // `case_names` (constant torque into the pyramid's singular states, rest-to-rest roll manoeuvres,
 // the paper's §4.2 and §4.3 scenarios), scored into DIR/steering_benchmarks/scorecard.csv/.md,
-// cases.csv, series_<case>_<law>.csv for the figure laws, and steering_benchmarks.png.
+// cases.csv, series_<case>_<law>.csv for the figure laws (steering_benchmarks_report.cpp), and
+// steering_benchmarks.png.
 #include "steering_benchmarks.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <map>
 #include <numbers>
-#include <sstream>
 
 #include "case_name.hpp"
 #include "cmglab/util.hpp"
 #include "experiment.hpp"
 #include "output.hpp"
+#include "steering_benchmarks_report.hpp"
 
 namespace cmglab {
 
@@ -190,20 +191,32 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
   return s;
 }
 
-std::string Num(double x, bool empty_if_negative = false) {
-  if (empty_if_negative && x < 0) return "";
-  return FormatNumber(x);
+// One (case, law) run, capped at the law's back-end's max_duration.
+bench::Trace RunCase(const Settings& s, const CaseSpec& c, const std::string& law_name,
+                     const LawOptions& lo) {
+  const auto bdit = s.backend_duration.find(lo.backend);
+  const double cap = bdit == s.backend_duration.end() ? 0 : bdit->second;
+  try {
+    return bench::RunBenchCase(c, lo, cap);
+  } catch (const std::invalid_argument& e) {
+    throw std::runtime_error("steering_benchmarks: case " + c.name + ", law " + law_name + ": " +
+                             e.what());
+  }
 }
 
-// CsvWriter does not quote: a free-text cell keeps its commas as semicolons.
-std::string NoCommas(std::string s) {
-  std::replace(s.begin(), s.end(), ',', ';');
-  return s;
+bool IsFigureLaw(const Settings& s, const std::string& law_name) {
+  return std::find(s.figure_laws.begin(), s.figure_laws.end(), law_name) != s.figure_laws.end();
 }
 
-std::string Round(double x, double digits) {
-  const double f = std::pow(10.0, digits);
-  return FormatNumber(std::round(x * f) / f);
+// steering_benchmarks.png from the staged files; a note when the plot script cannot run.
+void RunFigures(const Settings& s, const StagedDirectory& out, ExperimentReport* rep) {
+  std::string cases, laws;
+  for (const auto& c : s.cases) cases += (cases.empty() ? "" : ",") + c.name;
+  for (const auto& l : s.figure_laws) laws += (laws.empty() ? "" : ",") + l;
+  const std::string why =
+      RunPlotScript(SourceDir() / "experiments" / "plots" / "steering_benchmarks.py",
+                    {out.staging().string(), cases, laws});
+  if (!why.empty()) rep->notes.push_back(why);
 }
 
 }  // namespace
@@ -211,149 +224,26 @@ std::string Round(double x, double digits) {
 ExperimentReport RunSteeringBenchmarks(const Config& cfg, const ExperimentContext& ctx) {
   const Settings s = Read(cfg, ctx);
   StagedDirectory out(ctx.out_dir, "steering_benchmarks");
-  const std::vector<std::string> header = {"case",
-                                           "law",
-                                           "trapped",
-                                           "first_singular_time",
-                                           "first_singular_type",
-                                           "escape_time",
-                                           "max_torque_error",
-                                           "rms_torque_error",
-                                           "max_rate",
-                                           "rate_limit_hit",
-                                           "settling_time",
-                                           "peak_attitude_error_deg",
-                                           "horizon",
-                                           "trapped_time",
-                                           "min_sigma3",
-                                           "rate_limited_time",
-                                           "final_attitude_error_deg",
-                                           "momentum_drift",
-                                           "fallback_steps",
-                                           "final_gamma_deg",
-                                           "wall_ms"};
-  CsvWriter csv(header);
-  std::ostringstream md;
-  md << "# Steering benchmark suite\n\n"
-     << "One row per (case, law). trapped: the torque is not produced (error > "
-     << s.scoring.trap_fraction << " |u|, |u| > " << s.scoring.u_floor << ") for longer than "
-     << s.scoring.trap_time << " s. A singular encounter: sigma3(F) < " << s.scoring.singular_sigma3
-     << "; its type is that of the nearest singular state at the "
-     << "encounter's deepest point; escape: sigma3 back above " << s.scoring.escape_sigma3
-     << ". Torque errors in units of h per second (|F(gamma_k+1) rate_k - u_k|). settling_time: "
-     << "the attitude error stays below 0.1 deg after it; empty: never. horizon: seconds "
-     << "simulated (a back-end may run a shorter one). Definitions: docs/benchmarks.md.\n";
-  CsvWriter cases_csv(
-      {"case", "kind", "array", "beta_deg", "duration", "dt", "rate_limit", "source"});
-  std::vector<std::string> verdicts;
+  bench::Scorecard card(s.scoring);
   for (const CaseSpec& c : s.cases) {
     std::vector<ScoreRow> rows;
-    std::vector<std::vector<std::string>> md_rows;
     for (const auto& [law_name, lo] : s.laws) {
-      const auto bdit = s.backend_duration.find(lo.backend);
-      const double cap = bdit == s.backend_duration.end() ? 0 : bdit->second;
-      bench::Trace tr;
-      try {
-        tr = bench::RunBenchCase(c, lo, cap);
-      } catch (const std::invalid_argument& e) {
-        throw std::runtime_error("steering_benchmarks: case " + c.name + ", law " + law_name +
-                                 ": " + e.what());
-      }
-      const ScoreRow r = bench::Score(c, law_name, tr, s.scoring);
-      std::string fg;
-      for (int i = 0; i < r.final_gamma.size(); ++i)
-        fg += (i ? ";" : "") + Round(r.final_gamma[i] / kDeg, 3);
-      const bool att = c.kind == CaseKind::kAttitude;
-      std::vector<std::string> cells = {c.name,
-                                        law_name,
-                                        r.trapped ? "1" : "0",
-                                        Num(r.first_singular_time, true),
-                                        r.first_singular_type,
-                                        Num(r.escape_time, true),
-                                        Num(r.max_torque_error),
-                                        Num(r.rms_torque_error),
-                                        Num(r.max_rate),
-                                        r.rate_limit_hit ? "1" : "0",
-                                        att ? Num(r.settling_time, true) : "",
-                                        att ? Num(r.peak_attitude_error_deg) : "",
-                                        Num(r.horizon),
-                                        Num(r.trapped_time),
-                                        Num(r.min_sigma3),
-                                        Num(r.rate_limited_time),
-                                        att ? Num(r.final_attitude_error_deg) : "",
-                                        att ? Num(r.momentum_drift) : "",
-                                        std::to_string(r.fallback_steps),
-                                        fg,
-                                        Round(1e3 * r.seconds, 1)};
-      csv.RowMixed(cells);
-      md_rows.push_back(
-          {law_name, r.trapped ? "**1**" : "0",
-           Num(r.first_singular_time, true) == "" ? "" : Round(r.first_singular_time, 3),
-           r.first_singular_type, r.escape_time < 0 ? "" : Round(r.escape_time, 3),
-           Round(r.max_torque_error, 4), Round(r.rms_torque_error, 4), Round(r.max_rate, 3),
-           r.rate_limit_hit ? "1" : "0",
-           att && r.settling_time >= 0 ? Round(r.settling_time, 2) : "",
-           att ? Round(r.peak_attitude_error_deg, 2) : "", Round(r.horizon, 3), fg});
-      if (std::find(s.figure_laws.begin(), s.figure_laws.end(), law_name) != s.figure_laws.end()) {
-        std::vector<std::string> sh = {"t",      "sigma3",       "torque_error",
-                                       "u_norm", "max_abs_rate", "attitude_error_deg"};
-        for (int i = 1; i <= tr.series.n; ++i) sh.push_back("gamma" + std::to_string(i));
-        CsvWriter series(sh);
-        const double dt = tr.series.t.size() > 1 ? tr.series.t[1] - tr.series.t[0] : c.dt;
-        const size_t stride = std::max<long>(1, std::lround(s.sample_every / dt));
-        std::vector<double> row;
-        for (size_t k = 0; k < tr.series.t.size(); k += stride) {
-          row = {tr.series.t[k],
-                 tr.series.sigma3[k],
-                 tr.series.torque_error[k],
-                 tr.series.u_norm[k],
-                 tr.series.max_abs_rate[k],
-                 att ? tr.series.attitude_error_deg[k] : 0.0};
-          for (int i = 0; i < tr.series.n; ++i) row.push_back(tr.series.gamma[k * tr.series.n + i]);
-          series.Row(row);
-        }
-        out.WriteText("series_" + c.name + "_" + law_name + ".csv", series.text());
-      }
-      rows.push_back(r);
+      const bench::Trace tr = RunCase(s, c, law_name, lo);
+      rows.push_back(bench::Score(c, law_name, tr, s.scoring));
+      card.AddRow(c, law_name, rows.back());
+      if (IsFigureLaw(s, law_name))
+        out.WriteText("series_" + c.name + "_" + law_name + ".csv",
+                      bench::SeriesCsv(c, tr, s.sample_every));
     }
     const std::string v = bench::Verdict(c, rows);
-    verdicts.push_back(c.name + ": " + v);
     Log(ctx, "steering_benchmarks: " + c.name + ": " + v);
-    cases_csv.RowMixed({c.name, c.kind_name, c.array.name(), Num(c.beta_deg), Num(c.duration),
-                        Num(c.dt), Num(c.rate_limit), NoCommas(c.source)});
-    md << "\n## " << c.name << "\n\n"
-       << c.kind_name << "; " << c.source << ". Horizon " << c.duration << " s, dt " << c.dt << " s"
-       << (c.rate_limit > 0 ? ", gimbal-rate limit " + Num(c.rate_limit) + " rad/s" : "")
-       << ".\n\n**Verdict:** " << v << "\n\n"
-       << MarkdownTable({"law", "trapped", "first singular (s)", "type", "escape (s)",
-                         "max torque err", "rms torque err", "max rate", "rate limit hit",
-                         "settling (s)", "peak att. err (deg)", "horizon (s)", "final gamma (deg)"},
-                        md_rows);
+    card.EndCase(c, v);
   }
-  if (!s.skipped.empty()) {
-    md << "\nSkipped laws:\n";
-    for (const auto& k : s.skipped) md << "- " << k << "\n";
-  }
-  for (const auto& [b, d] : s.backend_duration)
-    md << "\nLaws of back-end " << b << " run at most " << d
-       << " s of each case (horizon column).\n";
-  out.WriteText("scorecard.csv", csv.text());
-  out.WriteText("scorecard.md", md.str());
-  out.WriteText("cases.csv", cases_csv.text());
-  std::ostringstream vt;
-  for (const auto& v : verdicts) vt << v << "\n";
-  out.WriteText("verdicts.txt", vt.str());
+  card.EndSuite(s.skipped, s.backend_duration);
+  card.Write(out);
   ExperimentReport rep{"steering_benchmarks", out.final_path(), {}};
   for (const auto& k : s.skipped) rep.notes.push_back("skipped law " + k);
-  if (ctx.plots) {
-    std::string cases, laws;
-    for (const auto& c : s.cases) cases += (cases.empty() ? "" : ",") + c.name;
-    for (const auto& l : s.figure_laws) laws += (laws.empty() ? "" : ",") + l;
-    const std::string why =
-        RunPlotScript(SourceDir() / "experiments" / "plots" / "steering_benchmarks.py",
-                      {out.staging().string(), cases, laws});
-    if (!why.empty()) rep.notes.push_back(why);
-  }
+  if (ctx.plots) RunFigures(s, out, &rep);
   out.Commit();
   return rep;
 }

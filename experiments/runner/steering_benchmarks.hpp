@@ -2,7 +2,9 @@
 // and back-end (docs/benchmarks.md). Internal to the runner: settings, the per-step trace every
 // case kind produces, and the scoring of a trace.
 //
-//   steering_benchmarks.cpp        reading the TOML, the loop over (case, law), the output files
+//   steering_benchmarks.cpp        reading the TOML, the loop over (case, law)
+//   steering_benchmarks_report.cpp the output files: scorecard.csv/.md, cases.csv, verdicts,
+//                                  series of the figure laws
 //   steering_benchmarks_cases.cpp  running one (case, law): constant torque, attitude manoeuvre,
 //                                  the paper's §4.2 and §4.3 scenarios
 //   steering_benchmarks_score.cpp  scorecard row of a trace; verdict of a case
