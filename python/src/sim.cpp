@@ -213,9 +213,8 @@ Mat3 ReadInertia(const DoubleArray& J) {
   return ToMatrix(J, "J_T", 3, 3);
 }
 
-}  // namespace
-
-void BindSimulations(py::module_& m) {
+// TorqueProfile and SinusoidTorque (the paper's u^c of Sec. 4.2 as a TorqueProfile).
+void BindTorqueProfile(py::module_& m) {
   py::class_<TorqueProfile>(m, "TorqueProfile", R"doc(
 A prescribed function of time with one or more channels (the library's TorqueProfile): per
 channel an optional constant c_k, any number of sinusoids a sin(w t + phi), and an optional table
@@ -230,7 +229,8 @@ shared by the channels (piecewise 'linear' or 'hold'). p(t) gives an ndarray (ch
           py::arg("amplitude"), py::arg("frequency"), py::arg("phase"),
           "One sinusoid a_k sin(w_k t + phi_k) per channel.")
       .def_static(
-          "constant", [](const DoubleArray& c) { return TorqueProfile::Constant(ToVector(c, "value")); },
+          "constant",
+          [](const DoubleArray& c) { return TorqueProfile::Constant(ToVector(c, "value")); },
           py::arg("value"))
       .def("set_constant", &TorqueProfile::SetConstant, py::arg("channel"), py::arg("value"),
            py::return_value_policy::reference_internal)
@@ -243,11 +243,10 @@ shared by the channels (piecewise 'linear' or 'hold'). p(t) gives an ndarray (ch
             if (interpolation != "linear" && interpolation != "hold")
               throw std::invalid_argument("interpolation: expected 'linear' or 'hold' (got '" +
                                           interpolation + "')");
-            return self.SetTable(times,
-                                 ToMatrix(values, "values", static_cast<int>(times.size()),
-                                          self.channels()),
-                                 interpolation == "linear" ? TorqueProfile::Interpolation::kLinear
-                                                           : TorqueProfile::Interpolation::kHold);
+            return self.SetTable(
+                times, ToMatrix(values, "values", static_cast<int>(times.size()), self.channels()),
+                interpolation == "linear" ? TorqueProfile::Interpolation::kLinear
+                                          : TorqueProfile::Interpolation::kHold);
           },
           py::arg("times"), py::arg("values"), py::arg("interpolation") = "linear",
           py::return_value_policy::reference_internal)
@@ -266,7 +265,8 @@ shared by the channels (piecewise 'linear' or 'hold'). p(t) gives an ndarray (ch
       [](const std::optional<DoubleArray>& a, const std::optional<DoubleArray>& f,
          const std::optional<DoubleArray>& p) {
         const Vec3 amplitude = a ? ToVec3(*a, "amplitude") : Vec3(1, 1, 1);
-        const Vec3 frequency = f ? ToVec3(*f, "frequency") : Vec3(1, std::sqrt(5.0), std::sqrt(3.0));
+        const Vec3 frequency =
+            f ? ToVec3(*f, "frequency") : Vec3(1, std::sqrt(5.0), std::sqrt(3.0));
         const Vec3 phase = p ? ToVec3(*p, "phase") : Vec3(1, -1, 0);
         return TorqueProfile::Sinusoids(amplitude, frequency, phase);
       },
@@ -275,7 +275,10 @@ shared by the channels (piecewise 'linear' or 'hold'). p(t) gives an ndarray (ch
 Commanded torque u_k(t) = amplitude_k sin(frequency_k t + phase_k), k = 1..3 (normalised by
 I_wh Omega), as a TorqueProfile. The default is the paper's u^c of Sec. 4.2: amplitude (1, 1, 1),
 frequency (1, sqrt 5, sqrt 3), phase (1, -1, 0). Calling it, u(t), gives an ndarray (3,).)doc");
+}
 
+// TorqueRun and simulate_torque (paper Sec. 4.2).
+void BindTorqueSimulation(py::module_& m) {
   py::class_<TorqueRun>(m, "TorqueRun", "Result of simulate_torque: series, steps, stats.")
       .def_readonly("series", &TorqueRun::series,
                     "dict of ndarrays, one row per sample: t (M,), gamma (M, N), rates (M, N), "
@@ -298,7 +301,10 @@ u^c), a SinusoidTorque, or any callable t -> 3 numbers (called once per step, ho
 gamma0: initial angles (radians, (N,), default zeros). Torque error
 e_k = |F(gamma_{k+1}) rates_k - u^c(t_k)|. Samples every `sample_every` seconds.
 Returns a TorqueRun (series, steps, stats). Final angles are bit-identical to `cmglab run`.)doc");
+}
 
+// SpacecraftRun and simulate_spacecraft (paper Sec. 4.3).
+void BindSpacecraftSimulation(py::module_& m) {
   py::class_<SpacecraftRun>(m, "SpacecraftRun", "Result of simulate_spacecraft: series, stats.")
       .def_readonly("series", &SpacecraftRun::series,
                     "dict of ndarrays, one row per step boundary t_k: t, condition_number, "
@@ -322,10 +328,9 @@ Returns a TorqueRun (series, steps, stats). Final angles are bit-identical to `c
         if (duration / dt > 1e8) throw std::invalid_argument("dt: gives more than 1e8 steps");
         o.dt = dt, o.duration = duration, o.start_window = start_window, o.record = record;
         o.control.K_P = K_P;
-        o.control.reference =
-            TorqueProfile::Sinusoids(ToVec3(ref_a, "reference_amplitude"),
-                                     ToVec3(ref_f, "reference_frequency"),
-                                     ToVec3(ref_p, "reference_phase"));
+        o.control.reference = TorqueProfile::Sinusoids(ToVec3(ref_a, "reference_amplitude"),
+                                                       ToVec3(ref_f, "reference_frequency"),
+                                                       ToVec3(ref_p, "reference_phase"));
         o.control.tau_i = TauIModeFromString(tau_i);
         o.control.tau_i_iterations = tau_i_iterations;
         o.control.gamma_ddot = GammaDdotModeFromString(gamma_ddot);
@@ -365,6 +370,14 @@ reported) or 'consistent' (J_T(gamma)). J_T: diagonal (3,) or (3, 3), kg m^2; I_
 I_wh (kg m^2), Omega (rad/s): Table 1. external_torque: dict with any of constant, amplitude,
 frequency, phase ((3,) each): tau_e = c + a sin(w t + phi).
 Returns a SpacecraftRun (series, stats).)doc");
+}
+
+}  // namespace
+
+void BindSimulations(py::module_& m) {
+  BindTorqueProfile(m);  // first: the functions below take and return TorqueProfile
+  BindTorqueSimulation(m);
+  BindSpacecraftSimulation(m);
 }
 
 }  // namespace cmglab::py_bind
