@@ -33,15 +33,22 @@ void FillSigma3(const Array& array, ScenarioSeries* s) {
   }
 }
 
+// The summary fields every plant's statistics have under the same name; the torque error (max,
+// rms) in units of the rotor momentum per second.
+template <class Stats>
+void Summarise(const Stats& st, double max_torque_error, double rms_torque_error,
+               ScenarioSummary* m) {
+  m->steps = st.steps;
+  m->max_torque_error = max_torque_error;
+  m->rms_torque_error = rms_torque_error;
+  m->fallback_steps = st.fallback_steps;
+  m->final_gamma = st.final_gamma;
+  m->seconds = st.seconds;
+}
+
 template <int N>
 void Convert(const TorqueRunResult& r, double limit, ScenarioResult* out) {
-  ScenarioSummary& m = out->summary;
-  m.steps = r.stats.steps;
-  m.max_torque_error = r.stats.max_torque_error;
-  m.rms_torque_error = r.stats.rms_torque_error;
-  m.fallback_steps = r.stats.fallback_steps;
-  m.final_gamma = r.stats.final_gamma;
-  m.seconds = r.stats.seconds;
+  Summarise(r.stats, r.stats.max_torque_error, r.stats.rms_torque_error, &out->summary);
   ScenarioSeries& s = out->series;
   for (const TorqueSample& x : r.samples) {
     s.t.push_back(x.t);
@@ -57,14 +64,9 @@ void Convert(const SpacecraftRunResult& r, const SpacecraftModel<N>& model, doub
              ScenarioResult* out) {
   const SpacecraftSeries& s = r.series;
   const double hw = model.wheel_momentum();
-  ScenarioSummary& m = out->summary;
-  m.steps = r.stats.steps;
-  m.max_torque_error = r.stats.max_torque_error / hw;
-  m.rms_torque_error = r.stats.rms_normalised_torque_error;
-  m.fallback_steps = r.stats.fallback_steps;
-  m.momentum_drift = r.stats.momentum_drift;
-  m.final_gamma = r.stats.final_gamma;
-  m.seconds = r.stats.seconds;
+  Summarise(r.stats, r.stats.max_torque_error / hw, r.stats.rms_normalised_torque_error,
+            &out->summary);
+  out->summary.momentum_drift = r.stats.momentum_drift;
   ScenarioSeries& o = out->series;
   Kinematics<N> k;
   for (size_t row = 0; row < s.size(); ++row) {
@@ -82,14 +84,8 @@ void Convert(const SpacecraftRunResult& r, const SpacecraftModel<N>& model, doub
 
 void Convert(const AttitudeRunResult& r, ScenarioResult* out) {
   const AttitudeSeries& s = r.series;
-  ScenarioSummary& m = out->summary;
-  m.steps = r.stats.steps;
-  m.max_torque_error = r.stats.max_torque_error;
-  m.rms_torque_error = r.stats.rms_torque_error;
-  m.fallback_steps = r.stats.fallback_steps;
-  m.momentum_drift = r.stats.momentum_drift;
-  m.final_gamma = r.stats.final_gamma;
-  m.seconds = r.stats.seconds;
+  Summarise(r.stats, r.stats.max_torque_error, r.stats.rms_torque_error, &out->summary);
+  out->summary.momentum_drift = r.stats.momentum_drift;
   ScenarioSeries& o = out->series;
   o.t = s.t;
   o.torque_error = s.torque_error;
