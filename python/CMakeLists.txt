@@ -44,7 +44,7 @@ endforeach()
 
 set(CMGLAB_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/cmglab)
 pybind11_add_module(cmglab_python MODULE src/module.cpp src/indices.cpp src/steering.cpp
-                    src/sim.cpp src/experiments.cpp src/singularity.cpp)
+                    src/sim.cpp src/experiments.cpp src/singularity.cpp src/scenario.cpp)
 target_link_libraries(cmglab_python PRIVATE cmglab_experiments cmglab_solvers)
 target_compile_definitions(cmglab_python PRIVATE CMGLAB_VERSION="${PROJECT_VERSION}")
 set_target_properties(cmglab_python PROPERTIES OUTPUT_NAME _cmglab

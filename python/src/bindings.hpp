@@ -58,5 +58,6 @@ void BindSteering(py::module_& m);
 void BindSimulations(py::module_& m);
 void BindExperiments(py::module_& m);
 void BindSingularity(py::module_& m);
+void BindScenario(py::module_& m);  // scenario.cpp: run_scenario
 
 }  // namespace cmglab::py_bind

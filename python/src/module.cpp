@@ -158,6 +158,7 @@ PYBIND11_MODULE(_cmglab, m) {
   BindIndices(m);
   BindSteering(m);
   BindSimulations(m);
+  BindScenario(m);  // after BindSimulations: run_scenario takes a TorqueProfile
   BindExperiments(m);
   BindSingularity(m);
 }
