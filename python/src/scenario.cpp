@@ -274,6 +274,10 @@ ScenarioRun Run(const std::string& plant, const std::optional<ArrayArg>& array,
                                   handle->array.name() + "'); give array to the SteeringLaw");
     s.array = handle->array;
     s.law = handle->dynamic_law->options();
+    if (rate_limit > 0 && plant != "attitude" && s.law.rate_limit == 0)
+      throw std::invalid_argument(
+          "rate_limit: with a SteeringLaw, give the limit to the law (SteeringLaw(..., "
+          "rate_limit=r)); the attitude plant takes it here");
   } else if (py::isinstance<py::str>(law)) {
     s.array = ResolveArray(array ? *array : ArrayArg(std::string("pyramid4")), beta_deg);
     s.law = Named("law", [&] { return ParseCaseName(law.cast<std::string>(), LawOptions{}); });

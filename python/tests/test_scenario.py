@@ -107,6 +107,10 @@ def test_series_shapes_dtypes_and_no_recording():
     t = s["t"]
     u = np.stack([np.sin(t + 1), np.sin(math.sqrt(5) * t - 1), np.sin(math.sqrt(3) * t)], 1)
     assert np.allclose(s["u_norm"], np.linalg.norm(u, axis=1), rtol=1e-14)
+    # sigma3: the smallest singular value of F(gamma) at the row's angles.
+    for k in (0, 99, 199):
+        sv = cmglab.evaluate_index("V3", s["gamma"][k], array="pyramid6").singular_values
+        assert s["sigma3"][k] == pytest.approx(min(sv), rel=1e-9, abs=1e-12)
     quiet = cmglab.run_scenario("gimbal_kinematics", array="pyramid6", duration=0.2, record=False)
     assert quiet.series == {}
     assert np.array_equal(quiet.summary["final_gamma"], run.summary["final_gamma"])
@@ -145,3 +149,10 @@ def test_law_handle_brings_its_array():
     assert run.summary["final_gamma"].shape == (6,)
     with pytest.raises(ValueError, match="array: a SteeringLaw brings its own array"):
         cmglab.run_scenario("gimbal_kinematics", law=law, array="pyramid4")
+    with pytest.raises(ValueError, match="rate_limit: with a SteeringLaw, give the limit"):
+        cmglab.run_scenario("gimbal_kinematics", law=law, rate_limit=1.0)
+    # The law's own limit acts, and the series says so.
+    limited = cmglab.SteeringLaw("pinv", array="pyramid6", rate_limit=0.3)
+    run = cmglab.run_scenario("gimbal_kinematics", law=limited, duration=2)
+    assert np.all(run.series["max_abs_rate"] <= 0.3 * (1 + 1e-12))
+    assert run.series["rate_limited"].any()
