@@ -18,6 +18,7 @@
 
 #include "cmglab/array.hpp"
 #include "cmglab/sim/scenario.hpp"
+#include "cmglab/sim/scenario_score.hpp"
 #include "cmglab/steering/law.hpp"
 
 namespace cmglab {
@@ -48,33 +49,14 @@ struct CaseSpec {
   std::string inertia_model = "paper";
 };
 
-struct Scoring {
-  double trap_fraction = 0.5;     // "not produced": torque error > this × |u|
-  double trap_time = 0.5;         // s: trapped if that lasts longer than this
-  double u_floor = 1e-3;          // |u| below this (units of h/s) is not judged
-  double singular_sigma3 = 0.05;  // a singular encounter: σ3(F) below this
-  double escape_sigma3 = 0.15;    // escaped: σ3 back above this after the first encounter
-};
+using Scoring = ScoringOptions;  // cmglab/sim/scenario_score.hpp
 
 // One (case, law) run: the scenario engine's result, every row of the series one step.
 using Trace = ScenarioResult;
 
-struct ScoreRow {
+// A scorecard row: the run's score (cmglab/sim/scenario_score.hpp) and what it is of.
+struct ScoreRow : ScenarioScore {
   std::string case_name, law;
-  bool trapped = false;
-  double trapped_time = 0;          // longest span with the torque not produced (s)
-  double first_singular_time = -1;  // −1: none
-  std::string first_singular_type;
-  double escape_time = -1;  // −1: none
-  double max_torque_error = 0, rms_torque_error = 0, max_rate = 0, min_sigma3 = 0;
-  bool rate_limit_hit = false;
-  double rate_limited_time = 0;
-  double settling_time = -1, peak_attitude_error_deg = -1, final_attitude_error_deg = -1;
-  double momentum_drift = -1;
-  double horizon = 0;
-  long fallback_steps = 0;
-  Eigen::VectorXd final_gamma;
-  double seconds = 0;
 };
 
 // The scenario of one (case, law) over `duration` seconds.
@@ -83,9 +65,6 @@ Scenario ToScenario(const CaseSpec& c, const LawOptions& law, double duration);
 // std::invalid_argument for options the plant rejects.
 Trace RunBenchCase(const CaseSpec& c, const LawOptions& law, double max_duration);
 ScoreRow Score(const CaseSpec& c, const std::string& law, const Trace& trace, const Scoring& s);
-// The type of the singular configuration γ ("elliptic", "hyperbolic", "degenerate"), or "" when
-// no classifier is compiled in (docs/benchmarks.md#scorecard).
-std::string SingularType(const Array& array, const Eigen::VectorXd& gamma);
 // One line on a case from its rows.
 std::string Verdict(const CaseSpec& c, const std::vector<ScoreRow>& rows);
 
