@@ -156,3 +156,23 @@ def test_law_handle_brings_its_array():
     run = cmglab.run_scenario("gimbal_kinematics", law=limited, duration=2)
     assert np.all(run.series["max_abs_rate"] <= 0.3 * (1 + 1e-12))
     assert run.series["rate_limited"].any()
+
+
+def test_runs_in_threads_equal_sequential_runs():
+    # The GIL is released over the run: two threads run at once, with no shared state.
+    import threading
+
+    ref = cmglab.run_scenario("attitude", law="lee-V3", duration=2, rate_limit=1.0)
+    out = [None, None]
+
+    def work(i):
+        out[i] = cmglab.run_scenario("attitude", law="lee-V3", duration=2, rate_limit=1.0)
+
+    threads = [threading.Thread(target=work, args=(i,)) for i in range(2)]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    for o in out:
+        assert np.array_equal(o.summary["final_gamma"], ref.summary["final_gamma"])
+        assert np.array_equal(o.series["attitude_error_deg"], ref.series["attitude_error_deg"])
