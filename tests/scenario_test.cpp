@@ -8,6 +8,8 @@
 #include <Eigen/SVD>
 #include <cmath>
 
+#include "cmglab/sim/scenario_score.hpp"
+
 namespace cmglab {
 namespace {
 
@@ -219,6 +221,46 @@ TEST(Scenario, CallersLawMustCarryTheRateLimitAndFitTheArray) {
   EXPECT_THROW(RunScenario<4>(six, *law), std::invalid_argument);
   s.rate_limit = 0;
   EXPECT_NO_THROW(RunScenario<4>(s, *law));
+}
+
+// The scorecard of a hand-made series, every number worked out by hand: 10 rows 0.1 s apart,
+// |u| = 1; the torque is missed (error > 0.5 |u|) on rows 2–7 (0.6 s > 0.5 s: trapped); σ3 drops
+// below 0.05 at row 2 (t = 0.2 s), is deepest at row 4, whose γ is the pyramid's elliptic state
+// (−90°, 0, 90°, 0), and is back above 0.15 at row 6 (escape at 0.6 s); the rate limit acts on
+// rows 3–5 (0.3 s).
+TEST(ScenarioScore, HandMadeSeries) {
+  ScenarioResult r;
+  r.summary.horizon = 1.0;
+  r.summary.max_torque_error = 0.9;
+  ScenarioSeries& s = r.series;
+  s.n = 4;
+  const double sigma3[10] = {0.3, 0.1, 0.04, 0.03, 0.02, 0.06, 0.2, 0.3, 0.3, 0.3};
+  for (int k = 0; k < 10; ++k) {
+    s.t.push_back(0.1 * k);
+    s.u_norm.push_back(1.0);
+    s.torque_error.push_back(k >= 2 && k <= 7 ? 0.9 : 0.1);
+    s.sigma3.push_back(sigma3[k]);
+    s.max_abs_rate.push_back(k == 5 ? 2.0 : 1.0);
+    s.rate_limited.push_back(k >= 3 && k <= 5);
+    const Eigen::Vector4d g =
+        k == 4 ? Eigen::Vector4d(-M_PI / 2, 0, M_PI / 2, 0) : Eigen::Vector4d::Zero();
+    for (int i = 0; i < 4; ++i) s.gamma.push_back(g[i]);
+  }
+  const ScenarioScore sc = ScoreScenario(MakePyramid(4, kDefaultSkew), r, 0.1, {});
+  EXPECT_TRUE(sc.trapped);
+  EXPECT_NEAR(sc.trapped_time, 0.6, 1e-12);
+  EXPECT_NEAR(sc.first_singular_time, 0.2, 1e-12);
+  EXPECT_EQ(sc.first_singular_type, "elliptic");
+  EXPECT_NEAR(sc.escape_time, 0.6, 1e-12);
+  EXPECT_EQ(sc.min_sigma3, 0.02);
+  EXPECT_EQ(sc.max_rate, 2.0);
+  EXPECT_TRUE(sc.rate_limit_hit);
+  EXPECT_NEAR(sc.rate_limited_time, 0.3, 1e-12);
+  EXPECT_EQ(sc.max_torque_error, 0.9);
+  EXPECT_EQ(sc.settling_time, -1);  // not an attitude run
+  // Missed on five rows only (0.5 s, not longer than 0.5 s): not trapped.
+  s.torque_error[7] = 0.1;
+  EXPECT_FALSE(ScoreScenario(MakePyramid(4, kDefaultSkew), r, 0.1, {}).trapped);
 }
 
 TEST(Scenario, IntegratorNamesRoundTrip) {
