@@ -158,19 +158,59 @@ Vec3 InertialMomentum(const SpacecraftModel<N>& m, const AttitudeState<N>& s) {
   return s.q * TotalAngularMomentum(m, ss, s.x);
 }
 
-template <int N>
-AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const SpacecraftModel<N>& model,
-                                      const AttitudePlant& plant, const VecN<N>& gamma0,
-                                      const AttitudeRunOptions& o) {
+namespace {
+
+void CheckAttitudeRun(const AttitudePlant& plant, const AttitudeRunOptions& o, int n, long angles) {
   std::string error;
   if (!plant.IsValid(&error)) throw std::invalid_argument("attitude plant: " + error);
   if (!o.IsValid(&error)) throw std::invalid_argument("attitude run: " + error);
   if (o.accel_limit > 0 && plant.servo.mode == GimbalServoMode::kIdeal)
     throw std::invalid_argument("attitude run: accel_limit needs a first_order or pi servo");
-  const int n = model.size();
-  if (gamma0.size() != n)
+  if (angles != n)
     throw std::invalid_argument("expected " + std::to_string(n) + " gimbal angles, got " +
-                                std::to_string(gamma0.size()));
+                                std::to_string(angles));
+}
+
+// Step 3's rate limit: `scale` the whole vector here; `clip` each rate (what the servo does, so
+// that the torque error is computed with the rates applied). Returns whether it acted.
+template <int N>
+bool LimitRates(const AttitudeRunOptions& o, VecN<N>* rates) {
+  if (!(o.rate_limit > 0)) return false;
+  if (o.rate_limit_mode == RateLimitMode::kScale) return ApplyRateLimit<N>(o.rate_limit, rates);
+  bool limited = false;
+  for (Eigen::Index i = 0; i < rates->size(); ++i) {
+    const double c = std::clamp((*rates)[i], -o.rate_limit, o.rate_limit);
+    limited |= c != (*rates)[i];
+    (*rates)[i] = c;
+  }
+  return limited;
+}
+
+// The row of step k (the values at t_k and the rates applied over the step), but its torque error
+// and limit flag (known after the step).
+template <int N>
+void RecordRow(double t, const Vec3& u, double att_deg, double drift, const AttitudeState<N>& s,
+               const VecN<N>& rates, AttitudeSeries* ser) {
+  const int n = static_cast<int>(rates.size());
+  ser->t.push_back(t);
+  ser->u_norm.push_back(u.norm());
+  ser->attitude_error_deg.push_back(att_deg);
+  ser->momentum_drift.push_back(drift);
+  for (int i = 0; i < 4; ++i) ser->q.push_back(s.q.coeffs()[i]);
+  for (int i = 0; i < 3; ++i) ser->omega.push_back(s.x.omega[i]);
+  for (int i = 0; i < 3; ++i) ser->u.push_back(u[i]);
+  for (int i = 0; i < n; ++i) ser->gamma.push_back(s.x.gamma[i]);
+  for (int i = 0; i < n; ++i) ser->rates.push_back(rates[i]);
+}
+
+}  // namespace
+
+template <int N>
+AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const SpacecraftModel<N>& model,
+                                      const AttitudePlant& plant, const VecN<N>& gamma0,
+                                      const AttitudeRunOptions& o) {
+  CheckAttitudeRun(plant, o, model.size(), gamma0.size());
+  const int n = model.size();
   GimbalServoOptions servo = plant.servo;
   servo.rate_limit = o.rate_limit;  // after `scale` a no-op; for `clip` the saturation
   servo.accel_limit = o.accel_limit;
@@ -214,32 +254,11 @@ AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const Spacecraf
     // 3: the law, then the rate limit (scale here; clip by the servo).
     law.ComputeOnKinematics(u, t, &ws, &r);
     rates = r.rates;
-    bool limited = false;
-    if (o.rate_limit > 0) {
-      if (o.rate_limit_mode == RateLimitMode::kScale) {
-        limited = ApplyRateLimit<N>(o.rate_limit, &rates);
-      } else {
-        for (int i = 0; i < n; ++i) {
-          const double c = std::clamp(rates[i], -o.rate_limit, o.rate_limit);
-          limited |= c != rates[i];
-          rates[i] = c;
-        }
-      }
-    }
+    const bool limited = LimitRates<N>(o, &rates);
     st.fallback_steps += r.diagnostics.fallback || r.diagnostics.solver.fallback;
     // The controller's integral of e (forward Euler, the flight computer's integrator).
     if (o.control.integral_time > 0) integral += o.dt * AttitudeErrorVector(s.q, o.q_target);
-    if (o.record) {
-      ser.t.push_back(t);
-      ser.u_norm.push_back(u.norm());
-      ser.attitude_error_deg.push_back(att_deg);
-      ser.momentum_drift.push_back(drift);
-      for (int i = 0; i < 4; ++i) ser.q.push_back(s.q.coeffs()[i]);
-      for (int i = 0; i < 3; ++i) ser.omega.push_back(s.x.omega[i]);
-      for (int i = 0; i < 3; ++i) ser.u.push_back(u[i]);
-      for (int i = 0; i < n; ++i) ser.gamma.push_back(s.x.gamma[i]);
-      for (int i = 0; i < n; ++i) ser.rates.push_back(rates[i]);
-    }
+    if (o.record) RecordRow<N>(t, u, att_deg, drift, s, rates, &ser);
     // 4: RK4 over the step with the command held.
     const int saturated = StepAttitude(model, servo, rates, o.dt, &s, &sub);
     st.rate_limited_steps += limited;

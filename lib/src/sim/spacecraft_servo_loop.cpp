@@ -60,12 +60,9 @@ struct ServoStage {
   }
 };
 
-}  // namespace
-
 template <int N>
-SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
-                                        const VecN<N>& gamma0, const Vec3& omega0,
-                                        const SpacecraftRunOptions& o) {
+void CheckServoRun(const SpacecraftModel<N>& m, const VecN<N>& gamma0, const Vec3& omega0,
+                   const SpacecraftRunOptions& o) {
   internal::CheckRateRunInputs(m, gamma0, omega0, o);
   std::string error;
   if (!o.servo.IsValid(&error)) throw std::invalid_argument("spacecraft run: " + error);
@@ -77,6 +74,76 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
                                 "J_T angular momentum is not conserved)");
   if (o.servo.mode == GimbalServoMode::kPi && !(m.params.I_cg > 0))
     throw std::invalid_argument("spacecraft run: the PI gimbal servo needs I_cg > 0");
+}
+
+// The stage state and derivatives of one RK4 step (sized once, reused).
+template <int N>
+struct Rk4Scratch {
+  GimbalPlantState<N> xs;
+  GimbalPlantRate<N> k2, k3, k4;
+};
+
+// One classical RK4 step from (t, y) with its first stage d1: *out = y + h/6 (k1 + 2 k2 + 2 k3 +
+// k4). Returns the number of saturated stages.
+template <int N>
+int Rk4Step(ServoStage<N>& stage, double t, double h, const GimbalPlantState<N>& y,
+            const GimbalPlantRate<N>& d1, Rk4Scratch<N>* w, GimbalPlantState<N>* out) {
+  GimbalPlantRate<N>&k2 = w->k2, &k3 = w->k3, &k4 = w->k4;
+  AdvanceGimbalPlant(y, 0.5 * h, d1, &w->xs);
+  stage(t + 0.5 * h, w->xs, &k2);
+  AdvanceGimbalPlant(y, 0.5 * h, k2, &w->xs);
+  stage(t + 0.5 * h, w->xs, &k3);
+  AdvanceGimbalPlant(y, h, k3, &w->xs);
+  stage(t + h, w->xs, &k4);
+  out->omega =
+      y.omega + (h / 6) * (d1.omega_dot + 2 * k2.omega_dot + 2 * k3.omega_dot + k4.omega_dot);
+  out->gamma =
+      y.gamma + (h / 6) * (d1.gamma_dot + 2 * k2.gamma_dot + 2 * k3.gamma_dot + k4.gamma_dot);
+  out->rates =
+      y.rates + (h / 6) * (d1.rates_dot + 2 * k2.rates_dot + 2 * k3.rates_dot + k4.rates_dot);
+  out->servo_integral = y.servo_integral + (h / 6) * (d1.integral_dot + 2 * k2.integral_dot +
+                                                      2 * k3.integral_dot + k4.integral_dot);
+  return d1.saturated + k2.saturated + k3.saturated + k4.saturated;
+}
+
+// γ̇(0) = the law's command at t = 0: three evaluations γ̇ ← law(u(γ̇)) from γ̇ = 0, diagnostics
+// off (the servo starts in step with the law).
+template <int N>
+void StartInStep(ServoStage<N>* stage, GimbalPlantState<N>* x, GimbalPlantRate<N>* k1) {
+  stage->ws.steer.diagnostics = false;
+  for (int it = 0; it < 3; ++it) {
+    (*stage)(0.0, *x, k1);
+    if (stage->law_ran) x->rates = k1->command;
+  }
+}
+
+// Substeps: fixed, or by error control relative to the momentum scale max(|L(x)|, N I_wh Ω)
+// (rk4_substeps.hpp). *st: scratch.
+template <int N>
+Rk4SubstepOptions SubstepOptions(const SpacecraftModel<N>& m, const GimbalServoOptions& servo,
+                                 const GimbalPlantState<N>& x, SpacecraftState<N>* st) {
+  ComputeSpacecraftState(m, x.gamma, st);
+  const double L_scale =
+      std::max(TotalAngularMomentum(m, *st, x).norm(), m.size() * m.wheel_momentum());
+  return {servo.max_step_ratio * servo.time_constant, servo.step_tolerance * L_scale};
+}
+
+void CopySubstepStats(const Rk4SubstepStats& sub, SpacecraftRunStats* s) {
+  s->substeps = std::max(1, sub.max_per_interval);
+  s->saturated_steps = sub.flagged;
+  s->rk4_substeps = sub.substeps;
+  s->rejected_substeps = sub.rejected;
+  s->unresolved_substeps = sub.unresolved;
+  s->min_substep = sub.substeps ? sub.min_step : 0.0;
+}
+
+}  // namespace
+
+template <int N>
+SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
+                                        const VecN<N>& gamma0, const Vec3& omega0,
+                                        const SpacecraftRunOptions& o) {
+  CheckServoRun(m, gamma0, omega0, o);
   const int n = m.size();
 
   SpacecraftRunResult res;
@@ -87,19 +154,11 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
   if (o.record) internal::ReserveSeries(n, steps + 1, &ser);
 
   ServoStage<N> stage{law, m, o, {}, VecN<N>::Zero(n)};
-  GimbalPlantRate<N> k1, k2, k3, k4;
-  GimbalPlantState<N> x = MakeGimbalPlantState<N>(omega0, gamma0), xs;
-  // γ̇(0): the law's command at t = 0, by three evaluations γ̇ ← law(u(γ̇)) from γ̇ = 0.
-  stage.ws.steer.diagnostics = false;
-  for (int it = 0; it < 3; ++it) {
-    stage(0.0, x, &k1);
-    if (stage.law_ran) x.rates = k1.command;
-  }
-  // Substeps: fixed, or by error control relative to the momentum scale (rk4_substeps.hpp).
-  ComputeSpacecraftState(m, x.gamma, &stage.ws.state);
-  const double L_scale = std::max(TotalAngularMomentum(m, stage.ws.state, x).norm(), n * hw);
-  const Rk4SubstepOptions so{o.servo.max_step_ratio * o.servo.time_constant,
-                             o.servo.step_tolerance * L_scale};
+  GimbalPlantRate<N> k1;
+  Rk4Scratch<N> scratch;
+  GimbalPlantState<N> x = MakeGimbalPlantState<N>(omega0, gamma0);
+  StartInStep(&stage, &x, &k1);
+  const Rk4SubstepOptions so = SubstepOptions(m, o.servo, x, &stage.ws.state);
   double h_next = so.h_max;
   Rk4SubstepStats sub;
   auto deriv = [&](double t, const GimbalPlantState<N>& y, GimbalPlantRate<N>* k) {
@@ -107,24 +166,7 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
   };
   // One RK4 step from (t, y) with its first stage k1; returns the saturated stages.
   auto step = [&](double t, double h, const GimbalPlantState<N>& y, const GimbalPlantRate<N>& d1,
-                  GimbalPlantState<N>* out) {
-    AdvanceGimbalPlant(y, 0.5 * h, d1, &xs);
-    stage(t + 0.5 * h, xs, &k2);
-    AdvanceGimbalPlant(y, 0.5 * h, k2, &xs);
-    stage(t + 0.5 * h, xs, &k3);
-    AdvanceGimbalPlant(y, h, k3, &xs);
-    stage(t + h, xs, &k4);
-    // out = y + h/6 (k1 + 2 k2 + 2 k3 + k4)
-    out->omega =
-        y.omega + (h / 6) * (d1.omega_dot + 2 * k2.omega_dot + 2 * k3.omega_dot + k4.omega_dot);
-    out->gamma =
-        y.gamma + (h / 6) * (d1.gamma_dot + 2 * k2.gamma_dot + 2 * k3.gamma_dot + k4.gamma_dot);
-    out->rates =
-        y.rates + (h / 6) * (d1.rates_dot + 2 * k2.rates_dot + 2 * k3.rates_dot + k4.rates_dot);
-    out->servo_integral = y.servo_integral + (h / 6) * (d1.integral_dot + 2 * k2.integral_dot +
-                                                        2 * k3.integral_dot + k4.integral_dot);
-    return d1.saturated + k2.saturated + k3.saturated + k4.saturated;
-  };
+                  GimbalPlantState<N>* out) { return Rk4Step(stage, t, h, y, d1, &scratch, out); };
   auto difference = [&](const GimbalPlantState<N>& a, const GimbalPlantState<N>& b) {
     return MomentumWeightedDifference(m, o.servo, a, b);
   };
@@ -166,12 +208,7 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
           "spacecraft run: state became non-finite at t = " + std::to_string(t + dt) + " s");
   }
   s.law_evaluations = stage.evaluations;
-  s.substeps = std::max(1, sub.max_per_interval);
-  s.saturated_steps = sub.flagged;
-  s.rk4_substeps = sub.substeps;
-  s.rejected_substeps = sub.rejected;
-  s.unresolved_substeps = sub.unresolved;
-  s.min_substep = sub.substeps ? sub.min_step : 0.0;
+  CopySubstepStats(sub, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   s.steps = steps;
   const long rows = steps + 1;

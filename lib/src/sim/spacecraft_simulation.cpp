@@ -125,16 +125,49 @@ void EvaluateClosedLoop(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
   out->omega_dot = st.J_llt.Solve(rhs);
 }
 
+namespace {
+
+// The ideal loop evaluates the law at every stage: it has no held command.
+void RequireContinuousSampling(const SpacecraftRunOptions& o) {
+  if (o.control_sampling != ControlSampling::kContinuous)
+    throw std::invalid_argument("spacecraft run: control sampling '" +
+                                ToString(o.control_sampling) +
+                                "' needs a gimbal servo mode (the ideal loop has no held command)");
+}
+
+// Stages 2–4 of classical RK4 over [t, t + dt] from stage 1 (e1), each stage's τ_i estimate the
+// previous stage's rates; *previous ends at stage 4's. w_stage, g_stage: scratch (sized once).
+template <int N>
+void LaterStages(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
+                 const RateControlOptions& c, double t, double dt, const Vec3& omega,
+                 const VecN<N>& gamma, const VecN<N>& alpha, const ClosedLoopEvaluation<N>& e1,
+                 ClosedLoopWorkspace<N>* ws, ClosedLoopEvaluation<N>* e2,
+                 ClosedLoopEvaluation<N>* e3, ClosedLoopEvaluation<N>* e4, VecN<N>* previous,
+                 Vec3* w_stage, VecN<N>* g_stage) {
+  *previous = e1.rates;
+  *w_stage = omega + 0.5 * dt * e1.omega_dot;
+  *g_stage = gamma + 0.5 * dt * e1.rates;
+  EvaluateClosedLoop(law, m, c, t + 0.5 * dt, *w_stage, *g_stage, *previous, alpha, ws, e2);
+  *previous = e2->rates;
+  *w_stage = omega + 0.5 * dt * e2->omega_dot;
+  *g_stage = gamma + 0.5 * dt * e2->rates;
+  EvaluateClosedLoop(law, m, c, t + 0.5 * dt, *w_stage, *g_stage, *previous, alpha, ws, e3);
+  *previous = e3->rates;
+  *w_stage = omega + dt * e3->omega_dot;
+  *g_stage = gamma + dt * e3->rates;
+  EvaluateClosedLoop(law, m, c, t + dt, *w_stage, *g_stage, *previous, alpha, ws, e4);
+  *previous = e4->rates;
+}
+
+}  // namespace
+
 template <int N>
 SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftModel<N>& m,
                                    const VecN<N>& gamma0, const Vec3& omega0,
                                    const SpacecraftRunOptions& o) {
   if (o.servo.mode != GimbalServoMode::kIdeal)
     return RunServoRateControl(law, m, gamma0, omega0, o);
-  if (o.control_sampling != ControlSampling::kContinuous)
-    throw std::invalid_argument("spacecraft run: control sampling '" +
-                                ToString(o.control_sampling) +
-                                "' needs a gimbal servo mode (the ideal loop has no held command)");
+  RequireContinuousSampling(o);
   internal::CheckRateRunInputs(m, gamma0, omega0, o);
   const int n = m.size();
 
@@ -185,21 +218,8 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
 
     // Stages 2–4 (classical RK4); the law is evaluated at each, diagnostics off.
     ws.steer.diagnostics = false;
-    previous = e1.rates;
-    w_stage = omega + 0.5 * dt * e1.omega_dot;
-    g_stage = gamma + 0.5 * dt * e1.rates;
-    EvaluateClosedLoop(law, m, o.control, t + 0.5 * dt, w_stage, g_stage, previous, alpha, &ws,
-                       &e2);
-    previous = e2.rates;
-    w_stage = omega + 0.5 * dt * e2.omega_dot;
-    g_stage = gamma + 0.5 * dt * e2.rates;
-    EvaluateClosedLoop(law, m, o.control, t + 0.5 * dt, w_stage, g_stage, previous, alpha, &ws,
-                       &e3);
-    previous = e3.rates;
-    w_stage = omega + dt * e3.omega_dot;
-    g_stage = gamma + dt * e3.rates;
-    EvaluateClosedLoop(law, m, o.control, t + dt, w_stage, g_stage, previous, alpha, &ws, &e4);
-    previous = e4.rates;
+    LaterStages(law, m, o.control, t, dt, omega, gamma, alpha, e1, &ws, &e2, &e3, &e4, &previous,
+                &w_stage, &g_stage);
     s.law_evaluations += e2.law_evaluations + e3.law_evaluations + e4.law_evaluations;
     s.saturated_steps += e1.held || e2.held || e3.held || e4.held;
 

@@ -38,6 +38,38 @@ struct EncounterTracker {
     s->degenerate_encounters += info.type == SingularityType::kDegenerate;
   }
 };
+
+// The law's diagnostics of one step into the step counts.
+inline void CountDiagnostics(const SteerDiagnostics& d, TorqueRunStats* s) {
+  s->b_indefinite_steps += d.b_indefinite;
+  s->b_modified_steps += d.b_modified;
+  s->fallback_steps += d.fallback || d.solver.fallback;
+  s->solver_steps += d.solver_used;
+  s->solver_fallback_steps += d.solver.fallback;
+  s->solver_time_us += d.solver.time_us;
+  if (d.solver_used && std::isfinite(d.solver.analytic_deviation))
+    s->max_solver_deviation = std::max(s->max_solver_deviation, d.solver.analytic_deviation);
+  s->limited_steps += d.epsilon < 1.0;
+  s->rate_limited_steps += d.rate_limited;
+  s->singular_steps += d.singular;
+}
+
+// Step k into the per-step series, and into the sample row it belongs to (a new row every
+// `stride` steps, k = 0 always one; the other steps raise the row's peaks).
+template <int N>
+inline void Record(long k, double t, const VecN<N>& gamma, const SteerResult<N>& r, const Vec3& uc,
+                   double err, double cond, int stride, TorqueRunResult* res) {
+  res->torque_error.push_back(err);
+  res->condition_number.push_back(cond);
+  res->index_value.push_back(r.index_value);
+  if (k % stride == 0) {
+    res->samples.push_back({t, gamma, r.rates, uc, err, cond, r.index_value, err, cond});
+  } else {
+    TorqueSample& row = res->samples.back();
+    row.peak_torque_error = std::max(row.peak_torque_error, err);
+    if (!(cond <= row.peak_condition_number)) row.peak_condition_number = cond;  // +inf kept
+  }
+}
 }  // namespace
 
 template <int N>
@@ -86,36 +118,14 @@ TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<
       s.max_index_value = std::max(s.max_index_value, r.index_value);
     s.max_rate_norm = std::max(s.max_rate_norm, r.rates.norm());
     s.min_sigma3 = std::min(s.min_sigma3, ws.index_result.singular_values[2]);
-    const SteerDiagnostics& d = r.diagnostics;
-    s.b_indefinite_steps += d.b_indefinite;
-    s.b_modified_steps += d.b_modified;
-    s.fallback_steps += d.fallback || d.solver.fallback;
-    s.solver_steps += d.solver_used;
-    s.solver_fallback_steps += d.solver.fallback;
-    s.solver_time_us += d.solver.time_us;
-    if (d.solver_used && std::isfinite(d.solver.analytic_deviation))
-      s.max_solver_deviation = std::max(s.max_solver_deviation, d.solver.analytic_deviation);
-    s.limited_steps += d.epsilon < 1.0;
-    s.rate_limited_steps += d.rate_limited;
-    s.singular_steps += d.singular;
+    CountDiagnostics(r.diagnostics, &s);
     const bool excess = err > o.error_threshold;
     s.excess_error_steps += excess;
     s.excess_error_episodes += excess && !in_episode;
     s.excess_error_ill_conditioned_steps += excess && cond > o.ill_conditioned;
     in_episode = excess;
     favourable += cond < o.favourable_condition;
-    if (o.record) {
-      res.torque_error.push_back(err);
-      res.condition_number.push_back(cond);
-      res.index_value.push_back(r.index_value);
-      if (k % o.sample_stride == 0) {
-        res.samples.push_back({t, gamma, r.rates, uc, err, cond, r.index_value, err, cond});
-      } else {  // k = 0 is always a sample
-        TorqueSample& row = res.samples.back();
-        row.peak_torque_error = std::max(row.peak_torque_error, err);
-        if (!(cond <= row.peak_condition_number)) row.peak_condition_number = cond;  // +inf kept
-      }
-    }
+    if (o.record) Record(k, t, gamma, r, uc, err, cond, o.sample_stride, &res);
     encounters.Step(model, gamma, cond, o.encounter_condition, &s);
     gamma = gamma_next;
   }
