@@ -1,13 +1,14 @@
 // Experiment "steering_benchmarks": the standard hard cases of CMG steering, scored for every law
-// and back-end (docs/benchmarks.md). Internal to the runner: settings, the per-step trace every
-// case kind produces, and the scoring of a trace.
+// and back-end (docs/benchmarks.md). Internal to the runner: settings, the scenario of each
+// (case, law) pair (run by the library's engine, cmglab/sim/scenario.hpp) and its scorecard row
+// (the library's ScoreScenario, cmglab/sim/scenario_score.hpp).
 //
 //   steering_benchmarks.cpp        reading the TOML, the loop over (case, law)
 //   steering_benchmarks_report.cpp the output files: scorecard.csv/.md, cases.csv, verdicts,
 //                                  series of the figure laws
-//   steering_benchmarks_cases.cpp  running one (case, law): constant torque, attitude manoeuvre,
-//                                  the paper's §4.2 and §4.3 scenarios
-//   steering_benchmarks_score.cpp  scorecard row of a trace; verdict of a case
+//   steering_benchmarks_cases.cpp  the Scenario of one (case, law): constant torque, attitude
+//                                  manoeuvre, the paper's §4.2 and §4.3 scenarios
+//   steering_benchmarks_score.cpp  scorecard row of a run; verdict of a case
 #pragma once
 
 #include <Eigen/Geometry>
