@@ -227,10 +227,12 @@ def cxx_functions(text):
             else:
                 header = code[header_start:i]
                 kind, name = classify(header)
-                if kind == "ctor_init" or (kind == "function" and re.search(r"[\w>]\s*$", header)
-                                           and re.search(r"\)\s*:(?!:)", top_level(header))
-                                           and not re.search(r"\)\s*$", header)):
-                    # A brace-initialised member of a constructor's initializer list.
+                if header.count("(") > header.count(")") or kind == "ctor_init" or (
+                        kind == "function" and re.search(r"[\w>]\s*$", header)
+                        and re.search(r"\)\s*:(?!:)", top_level(header))
+                        and not re.search(r"\)\s*$", header)):
+                    # Braces inside an open parenthesis (`a_({1, 2})`) or a brace-initialised
+                    # member of a constructor's initializer list (`b_{y}`): not a body.
                     depth, j = 1, i + 1
                     while j < n and depth:
                         depth += {"{": 1, "}": -1}.get(code[j], 0)
@@ -373,9 +375,15 @@ def self_test():
         "extern \"C\" {\n"                                                  # 38
         "int CFunc(void) { return 0; }\n"                                   # 39
         "}\n"                                                               # 40
-        "}  // namespace a\n")                                              # 41
+        "Box::Box(int w)\n"                                                 # 41
+        "    : v_({1, 2}),\n"                                               # 42
+        "      w_{w} {\n"                                                   # 43
+        "  h_ = 2;\n"                                                       # 44
+        "}\n"                                                               # 45
+        "}  // namespace a\n")                                              # 46
     expected_tricky = [("Twice", 10, 9), ("Box", 21, 3), ("operator", 24, 1), ("Get", 27, 1),
-                       ("Box::Area", 32, 3), ("Box2::Make", 35, 3), ("CFunc", 39, 1)]
+                       ("Box::Area", 32, 3), ("Box2::Make", 35, 3), ("CFunc", 39, 1),
+                       ("Box::Box", 41, 5)]
     failures = []
     got = cxx_functions(tricky)
     if got != expected_tricky:
