@@ -29,6 +29,8 @@ Eigen::VectorXd ToVector(const DoubleArray& a, const std::string& what, int expe
 Eigen::Vector3d ToVec3(const DoubleArray& a, const std::string& what);
 // 2-D input of shape (rows, cols) (−1: any).
 Eigen::MatrixXd ToMatrix(const DoubleArray& a, const std::string& what, int rows, int cols);
+// An inertia matrix: its diagonal (3,) or the whole (3, 3).
+Eigen::Matrix3d ToInertia(const DoubleArray& a, const std::string& what);
 
 py::array_t<double> ToNumpy(const Eigen::VectorXd& v);
 py::array_t<double> ToNumpy(const Eigen::MatrixXd& m);

@@ -32,6 +32,11 @@ Eigen::Vector3d ToVec3(const DoubleArray& a, const std::string& what) {
   return ToVector(a, what, 3);
 }
 
+Eigen::Matrix3d ToInertia(const DoubleArray& a, const std::string& what) {
+  if (a.ndim() == 1) return ToVec3(a, what).asDiagonal();
+  return ToMatrix(a, what, 3, 3);
+}
+
 Eigen::MatrixXd ToMatrix(const DoubleArray& a, const std::string& what, int rows, int cols) {
   auto shape = [](long r, long c) {
     return "(" + (r < 0 ? std::string("any") : std::to_string(r)) + ", " +

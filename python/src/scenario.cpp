@@ -77,9 +77,7 @@ Setter Mode(T* x, const char* key, F from_string) {
 }
 
 Mat3 Inertia(const py::handle& v, const std::string& what) {
-  const DoubleArray J = py::cast<DoubleArray>(v);
-  if (J.ndim() == 1) return ToVec3(J, what).asDiagonal();
-  return ToMatrix(J, what, 3, 3);
+  return ToInertia(py::cast<DoubleArray>(v), what);
 }
 
 // A keyword that applies to other plants only.

@@ -208,11 +208,6 @@ TorqueProfile ReadExternalTorque(const std::optional<py::dict>& d) {
   return TorqueProfile::ConstantPlusSinusoids(c, a, w, phi);
 }
 
-Mat3 ReadInertia(const DoubleArray& J) {
-  if (J.ndim() == 1) return ToVec3(J, "J_T").asDiagonal();
-  return ToMatrix(J, "J_T", 3, 3);
-}
-
 // TorqueProfile and SinusoidTorque (the paper's u^c of Sec. 4.2 as a TorqueProfile).
 void BindTorqueProfile(py::module_& m) {
   py::class_<TorqueProfile>(m, "TorqueProfile", R"doc(
@@ -335,7 +330,7 @@ void BindSpacecraftSimulation(py::module_& m) {
         o.control.tau_i_iterations = tau_i_iterations;
         o.control.gamma_ddot = GammaDdotModeFromString(gamma_ddot);
         SpacecraftParameters p;
-        p.J_T = ReadInertia(J_T);
+        p.J_T = ToInertia(J_T, "J_T");
         p.I_cf = I_cf, p.I_ch = I_ch, p.I_cg = I_cg, p.I_wh = I_wh, p.Omega = Omega;
         p.inertia = InertiaModelFromString(inertia_model);
         const TorqueProfile tau_e = ReadExternalTorque(external_torque);

@@ -1,5 +1,5 @@
-// The scenario engine (cmglab/sim/scenario.hpp): names, the paper's scenarios, validation and the
-// dispatch to the fixed- or dynamic-size run (scenario_run.cpp).
+// The scenario engine (cmglab/sim/scenario.hpp): names, the paper's scenarios and validation; the
+// runs are in scenario_run.cpp.
 #include "cmglab/sim/scenario.hpp"
 
 #include <algorithm>
@@ -147,23 +147,6 @@ std::string ValidateScenario(const Scenario& s) {
            "' (known: " + Join(backends, ", ") + ")";
   if (std::string e; !s.law.IsValid(&e)) return Where(s) + "law: " + e;
   return "";
-}
-
-namespace {
-template <int N>
-ScenarioResult RunWithOwnLaw(const Scenario& s) {
-  LawOptions o = s.law;
-  // The scenario's limit, unless the law sets its own (the attitude plant applies it itself).
-  if (!std::holds_alternative<AttitudeManeuverPlant>(s.plant) && o.rate_limit == 0)
-    o.rate_limit = s.rate_limit;
-  const auto law = MakeSteeringLaw<N>(o);
-  return RunScenario<N>(s, *law);
-}
-}  // namespace
-
-ScenarioResult RunScenario(const Scenario& s) {
-  if (std::string e = ValidateScenario(s); !e.empty()) throw std::invalid_argument(e);
-  return s.array.size() == 4 ? RunWithOwnLaw<4>(s) : RunWithOwnLaw<kDynamic>(s);
 }
 
 }  // namespace cmglab

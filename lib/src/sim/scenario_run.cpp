@@ -25,9 +25,10 @@ void FillSigma3(const Array& array, ScenarioSeries* s) {
   const size_t rows = s->size();
   s->sigma3.reserve(rows);
   Eigen::SelfAdjointEigenSolver<Mat3> eig;
+  Eigen::VectorXd g(s->n);
   for (size_t r = 0; r < rows; ++r) {
-    ComputeKinematics(
-        model, Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(&s->gamma[r * s->n], s->n)), &k);
+    g = Eigen::Map<const Eigen::VectorXd>(&s->gamma[r * s->n], s->n);
+    ComputeKinematics(model, g, &k);
     eig.compute(k.A, Eigen::EigenvaluesOnly);
     s->sigma3.push_back(std::sqrt(std::max(0.0, eig.eigenvalues()[0])));
   }
@@ -69,14 +70,15 @@ void Convert(const SpacecraftRunResult& r, const SpacecraftModel<N>& model, doub
   out->summary.momentum_drift = r.stats.momentum_drift;
   ScenarioSeries& o = out->series;
   Kinematics<N> k;
+  VecN<N> g(o.n), rates(o.n);
   for (size_t row = 0; row < s.size(); ++row) {
     o.t.push_back(s.t[row]);
     const double err = s.torque_error[row] / hw;  // units of I_wh Ω per second
     o.torque_error.push_back(err);
-    const Eigen::Map<const Eigen::VectorXd> g(&s.gamma[row * o.n], o.n);
-    const Eigen::Map<const Eigen::VectorXd> rates(&s.rates[row * o.n], o.n);
-    ComputeKinematics(model.array, VecN<N>(g), &k);
-    o.u_norm.push_back((k.F * VecN<N>(rates)).norm() + err);  // |u| ≤ |F γ̇| + err
+    g = Eigen::Map<const Eigen::VectorXd>(&s.gamma[row * o.n], o.n);
+    rates = Eigen::Map<const Eigen::VectorXd>(&s.rates[row * o.n], o.n);
+    ComputeKinematics(model.array, g, &k);
+    o.u_norm.push_back((k.F * rates).norm() + err);  // |u| ≤ |F γ̇| + err
     PushRates(rates, limit, &o);
     for (int i = 0; i < o.n; ++i) o.gamma.push_back(g[i]);
   }
@@ -99,20 +101,9 @@ void Convert(const AttitudeRunResult& r, ScenarioResult* out) {
   }
 }
 
-}  // namespace
-
+// The run of a validated scenario with its law.
 template <int N>
-ScenarioResult RunScenario(const Scenario& s, const SteeringLaw<N>& law) {
-  if (std::string e = ValidateScenario(s); !e.empty()) throw std::invalid_argument(e);
-  if (N != kDynamic && s.array.size() != N)
-    throw std::invalid_argument("scenario: a " + std::to_string(N) + "-CMG law for a " +
-                                std::to_string(s.array.size()) + "-CMG array");
-  const bool attitude = std::holds_alternative<AttitudeManeuverPlant>(s.plant);
-  if (!attitude && s.rate_limit > 0 && law.options().rate_limit != s.rate_limit &&
-      law.options().rate_limit == 0)
-    throw std::invalid_argument(
-        "scenario: rate_limit: with a law made by the caller, set the limit in its options "
-        "(LawOptions::rate_limit)");
+ScenarioResult RunValid(const Scenario& s, const SteeringLaw<N>& law) {
   const int n = s.array.size();
   const VecN<N> g0 = s.gamma0.size() ? s.gamma0 : Eigen::VectorXd::Zero(n);
   const bool record = s.recording.series;
@@ -150,6 +141,42 @@ ScenarioResult RunScenario(const Scenario& s, const SteeringLaw<N>& law) {
   out.summary.horizon = static_cast<double>(out.summary.steps) * s.dt;
   if (record) FillSigma3(s.array, &out.series);
   return out;
+}
+
+// The scenario's law: its options, with the scenario's rate limit unless the law sets its own
+// (the attitude plant applies the limit itself).
+template <int N>
+ScenarioResult RunWithOwnLaw(const Scenario& s) {
+  LawOptions o = s.law;
+  if (!std::holds_alternative<AttitudeManeuverPlant>(s.plant) && o.rate_limit == 0)
+    o.rate_limit = s.rate_limit;
+  const auto law = MakeSteeringLaw<N>(o);
+  return RunValid<N>(s, *law);
+}
+
+void Validate(const Scenario& s) {
+  if (std::string e = ValidateScenario(s); !e.empty()) throw std::invalid_argument(e);
+}
+
+}  // namespace
+
+ScenarioResult RunScenario(const Scenario& s) {
+  Validate(s);
+  return s.array.size() == 4 ? RunWithOwnLaw<4>(s) : RunWithOwnLaw<kDynamic>(s);
+}
+
+template <int N>
+ScenarioResult RunScenario(const Scenario& s, const SteeringLaw<N>& law) {
+  Validate(s);
+  if (N != kDynamic && s.array.size() != N)
+    throw std::invalid_argument("scenario: a " + std::to_string(N) + "-CMG law for a " +
+                                std::to_string(s.array.size()) + "-CMG array");
+  if (!std::holds_alternative<AttitudeManeuverPlant>(s.plant) && s.rate_limit > 0 &&
+      law.options().rate_limit == 0)
+    throw std::invalid_argument(
+        "scenario: rate_limit: with a law made by the caller, set the limit in its options "
+        "(LawOptions::rate_limit)");
+  return RunValid<N>(s, law);
 }
 
 template ScenarioResult RunScenario<4>(const Scenario&, const SteeringLaw<4>&);

@@ -171,7 +171,8 @@ struct ScenarioResult {
 // or the plant throws.
 ScenarioResult RunScenario(const Scenario& s);
 // The same with a law made by the caller (for N = 4 the array must have 4 CMGs); s.law is then
-// only used for the rate limit and reported back.
+// ignored and the result reports the law's own options. For the kinematics and rate-loop plants a
+// scenario rate limit must be the law's own (std::invalid_argument if the law has none).
 template <int N>
 ScenarioResult RunScenario(const Scenario& s, const SteeringLaw<N>& law);
 
