@@ -1,5 +1,4 @@
 #include "evaluation.hpp"
-#include "steering_benchmarks.hpp"
 
 #include <cmath>
 #include <fstream>
@@ -13,6 +12,7 @@
 #include "cmglab/steering/law.hpp"
 #include "evaluation_inputs.hpp"
 #include "output.hpp"
+#include "steering_benchmarks.hpp"
 
 namespace cmglab {
 
@@ -118,11 +118,28 @@ struct Bests {
   Best err, cond, hess, corr, i1_rate, i1_cond, i2_cond, base_err;
 };
 
+// Code lines of the functions of FILE with these signatures; std::runtime_error naming one that is
+// not found (a renamed helper would otherwise drop out of the count silently).
+int SharedCodeLines(const std::filesystem::path& file, const std::vector<std::string>& signatures) {
+  int n = 0;
+  for (const std::string& s : signatures) {
+    const int lines = CountFunctionLines(file, s);
+    if (lines == 0)
+      throw std::runtime_error("EVALUATION.md: no function '" + s + "…' in " + file.string());
+    n += lines;
+  }
+  return n;
+}
+
 // Table 1: indices × Hessian mode.
 Table IndicesTable(const Inputs& in, const std::filesystem::path& src, Bests* best) {
-  const int sigma_shared = CountFunctionLines(src / "intermediates.cpp", "void ComputeSigmaData(");
+  // The intermediates every σ-based index shares: ComputeSigmaData and the steps it is made of.
+  const int sigma_shared =
+      SharedCodeLines(src / "intermediates.cpp", {"void SortedEigenpairs(", "void GroupedSigmas(",
+                                                  "void AddExactLambdaHessian(",
+                                                  "void SigmaHessian(", "void ComputeSigmaData("});
   const int det_shared =
-      CountFunctionLines(src / "intermediates.cpp", "void ComputeDeterminantData(");
+      SharedCodeLines(src / "intermediates.cpp", {"void ComputeDeterminantData("});
   Table t{"indices",
           {"index", "mode", "value ns", "value+grad ns", "value+grad+Hessian ns", "LOC own",
            "LOC shared", "Pearson with cond (4.1)", "Spearman with cond (4.1)",
