@@ -16,7 +16,7 @@ option(CMGLAB_BUILD_BENCHMARKS "Build the Google Benchmark programs" ON)
 option(CMGLAB_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CMGLAB_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (Clang; implies CMGLAB_SANITIZE)" OFF)
 # Compile options of the test programs only (tests/, after the build type's flags, so "-O0;-g0"
-# wins over -O1 -g1). tests/run.sh's sanitizer pass uses it: the libraries stay at -O1, while the
+# wins over -O1 -g1). tests/sanitize.sh (the sanitizer pass) uses it: the libraries stay at -O1, while the
 # test files, mostly gtest and Eigen template instantiation, build ~3x faster at -O0.
 set(CMGLAB_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options added to the test programs only")
 set(CMGLAB_HOT_TEST_COMPILE_OPTIONS "" CACHE STRING
@@ -38,6 +38,40 @@ if(CMGLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra)
+option(CMGLAB_WERROR "Treat compiler warnings as errors (tests/run.sh with CMGLAB_WERROR=1, .ci/run)" OFF)
+if(CMGLAB_WERROR)
+  add_compile_options(-Werror)
+endif()
+
+# Build time (docs/performance.md#build-time). Unity builds: the sources of a target compiled as
+# a few translation units, which share the parse of Eigen and most of their template
+# instantiations (the core library: ~300 CPU-s one by one). Results are bit-identical: no
+# floating-point contraction in ISO C++ mode, and Eigen's evaluation order does not depend on
+# inlining. CMGLAB_UNITY_BUILD=OFF compiles file by file (for editing one file at a time).
+option(CMGLAB_UNITY_BUILD "Compile each target as a few unity translation units" ON)
+if(CMGLAB_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+  set(CMAKE_UNITY_BUILD_BATCH_SIZE 16)
+endif()
+# ccache, when installed and no launcher was given (never in tools/compile_times.sh's figures).
+option(CMGLAB_CCACHE "Use ccache when it is installed" ON)
+if(CMGLAB_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  find_program(CMGLAB_CCACHE_PROGRAM ccache)
+  if(CMGLAB_CCACHE_PROGRAM)
+    set(CMAKE_CXX_COMPILER_LAUNCHER ${CMGLAB_CCACHE_PROGRAM})
+  endif()
+endif()
+# A faster linker when one is installed: mold, else lld (GCC 12 and Clang 14 take -fuse-ld=).
+option(CMGLAB_FAST_LINKER "Link with mold or lld when installed" ON)
+if(CMGLAB_FAST_LINKER)
+  find_program(CMGLAB_MOLD mold)
+  find_program(CMGLAB_LLD ld.lld)
+  if(CMGLAB_MOLD)
+    add_link_options(-fuse-ld=mold)
+  elseif(CMGLAB_LLD)
+    add_link_options(-fuse-ld=lld)
+  endif()
+endif()
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 include(GNUInstallDirs)  # CMAKE_INSTALL_INCLUDEDIR, … (install rules: cmake/cmglab_install.cmake)

@@ -2,9 +2,9 @@
 // (a plain program, not a timing). The instructions of one call are the difference of two runs
 // divided by the difference of their counts, which cancels start-up and set-up:
 //
+//   d=build/benchmarks/hot_path_driver
 //   for n in 10000 20000; do
-//     valgrind --tool=callgrind --callgrind-out-file=/dev/null build/benchmarks/hot_path_driver \
-//         lee_V3 $n 2>&1 | grep refs
+//     valgrind --tool=callgrind --callgrind-out-file=/dev/null $d lee_V3 $n 2>&1 | grep refs
 //   done
 //
 // Rows (the same states as the Google Benchmark programs: seeds and rings of 256):

@@ -6,3 +6,8 @@ target_include_directories(cmglab_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(cmglab_core PUBLIC Eigen3::Eigen)
 add_library(cmglab::core ALIAS cmglab_core)
+# Compiled on their own in a unity build: their explicitly instantiated loops pass lambdas that
+# capture types of the file's anonymous namespace to header templates (Rk4Interval), which GCC
+# flags (-Wsubobject-linkage) once the file is included into a unity source.
+set_source_files_properties(src/sim/attitude_simulation.cpp src/sim/spacecraft_servo_loop.cpp
+                            PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

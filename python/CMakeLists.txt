@@ -43,6 +43,12 @@ foreach(backend ceres ipopt nlopt)
 endforeach()
 
 set(CMGLAB_PYTHON_PACKAGE_DIR ${CMAKE_BINARY_DIR}/python/cmglab)
+# No link-time optimisation of the module (pybind11_add_module adds -flto in Release unless this
+# is defined): the serial LTO link cost more build time than it gains in a module whose loops run
+# in the static libraries (docs/performance.md#build-time).
+if(NOT DEFINED CMAKE_INTERPROCEDURAL_OPTIMIZATION)
+  set(CMAKE_INTERPROCEDURAL_OPTIMIZATION OFF)
+endif()
 pybind11_add_module(cmglab_python MODULE src/module.cpp src/indices.cpp src/steering.cpp
                     src/sim.cpp src/experiments.cpp src/singularity.cpp src/scenario.cpp)
 target_link_libraries(cmglab_python PRIVATE cmglab_experiments cmglab_solvers)

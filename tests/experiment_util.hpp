@@ -87,4 +87,16 @@ inline ExperimentContext Quiet(const std::filesystem::path& out, bool quick = fa
   return ctx;
 }
 
+// experiments/spacecraft_control.toml as text.
+inline std::string SpacecraftControlToml() {
+  return ReadFile(ExperimentsDir() / "spacecraft_control.toml");
+}
+
+// S with the first FROM replaced by TO; throws if FROM is not in S.
+inline std::string ReplaceInToml(std::string s, const std::string& from, const std::string& to) {
+  const size_t at = s.find(from);
+  if (at == std::string::npos) throw std::runtime_error("'" + from + "' not in the TOML");
+  return s.replace(at, from.size(), to);
+}
+
 }  // namespace cmglab::test

@@ -25,7 +25,7 @@
 namespace cmglab::test {
 namespace {
 
-void Report(const std::string& key, double value) {
+void ReportServo(const std::string& key, double value) {
   ::testing::Test::RecordProperty(key, std::to_string(value));
   std::cout << "[ measured ] " << key << " = " << value << std::endl;
 }
@@ -72,7 +72,7 @@ TEST_P(ServoModes, DerivativeSatisfiesEulerEquation) {
   const Vec3 dL = (MomentumAlong(m, x, dx, e) - MomentumAlong(m, x, dx, -e)) / (2 * e);
   const Vec3 L = TotalAngularMomentum(m, s, x);
   const Vec3 residual = dL + x.omega.cross(L) - tau_e;
-  Report("euler_residual_" + ToString(o.mode), residual.norm());
+  ReportServo("euler_residual_" + ToString(o.mode), residual.norm());
   EXPECT_LT(residual.norm(), 1e-7 * (1 + dL.norm()));
   EXPECT_GT(dx.rates_dot.norm(), 1.0);  // the servo really accelerates the gimbals
 }
@@ -200,7 +200,7 @@ TEST(ServoLoop, MomentumConservedOver200sForEveryLaw) {
   // τ_s = 50 ms, dt = 5 ms (one RK4 substep per dt): 40000 steps per law (~1 s per law).
   for (const auto& [name, lo] : EveryLaw()) {
     const SpacecraftRunStats st = RunLoop(lo, 0.005, 200, 0.05);
-    Report("momentum_drift_200s_" + name, st.momentum_drift);
+    ReportServo("momentum_drift_200s_" + name, st.momentum_drift);
     EXPECT_LE(st.momentum_drift, 1e-9) << name;
     EXPECT_GT(st.max_rate_norm, 0.05) << name;  // the gimbals did move
     EXPECT_EQ(st.substeps, 1) << name;
@@ -223,15 +223,15 @@ TEST(ServoLoop, ExperimentSettingConservesMomentumThroughSingularPasses) {
   for (const auto& [name, lo] : laws) {
     ls.tolerance = GimbalServoOptions{}.step_tolerance;
     const SpacecraftRunStats st = RunLoop(lo, 0.1, 75, ls);
-    Report("adaptive_drift_I2_" + name, st.momentum_drift);
-    Report("adaptive_substeps_I2_" + name, st.rk4_substeps);
+    ReportServo("adaptive_drift_I2_" + name, st.momentum_drift);
+    ReportServo("adaptive_substeps_I2_" + name, st.rk4_substeps);
     EXPECT_LE(st.momentum_drift, 1e-9) << name;
     EXPECT_GT(st.saturated_steps, 0) << name;  // the limit was hit and counted
     EXPECT_LE(st.max_rate_norm, 4.0 + 1e-9) << name;
     if (name == "pinv") {
       ls.tolerance = 0;  // the old fixed substeps
       const SpacecraftRunStats fixed = RunLoop(lo, 0.1, 75, ls);
-      Report("fixed_drift_I2_pinv", fixed.momentum_drift);
+      ReportServo("fixed_drift_I2_pinv", fixed.momentum_drift);
       EXPECT_GT(fixed.momentum_drift, 1e-6);
       EXPECT_EQ(fixed.substeps, 40);
     }
@@ -247,7 +247,7 @@ double DriftOrder(GimbalServoMode mode) {
     ls.ratio = 1.0;
     ls.mode = mode;
     const double d = RunLoop(Law("lee", IndexId::kV3, 0.1), dt, 20, ls).momentum_drift;
-    Report("drift_" + ToString(mode) + "_dt_" + std::to_string(dt), d);
+    ReportServo("drift_" + ToString(mode) + "_dt_" + std::to_string(dt), d);
     EXPECT_GT(d, 1e-14) << "drift at the rounding floor: the slope would be meaningless";
     x.push_back(std::log(dt));
     y.push_back(std::log(d));
@@ -258,7 +258,7 @@ double DriftOrder(GimbalServoMode mode) {
     sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
   }
   const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  Report("drift_order_" + ToString(mode), slope);
+  ReportServo("drift_order_" + ToString(mode), slope);
   return slope;
 }
 
@@ -278,7 +278,7 @@ TEST(ServoLoop, PiServoConservesMomentumOver200s) {
     ls.mode = GimbalServoMode::kPi;
     ls.tolerance = GimbalServoOptions{}.step_tolerance;  // error-controlled substeps
     const SpacecraftRunStats st = RunLoop(lo, 0.005, 200, ls);
-    Report("pi_momentum_drift_200s_" + name, st.momentum_drift);
+    ReportServo("pi_momentum_drift_200s_" + name, st.momentum_drift);
     EXPECT_LE(st.momentum_drift, 1e-9) << name;
     EXPECT_GT(st.max_rate_norm, 0.05) << name;  // the gimbals did move
     EXPECT_EQ(st.saturated_steps, 0) << name;
@@ -326,7 +326,7 @@ TEST(ServoLoop, NoNaNFromDt1e4To0p1InEveryMode) {
         EXPECT_TRUE(std::isfinite(st.momentum_drift) && st.final_omega.allFinite() &&
                     st.final_gamma.allFinite() && std::isfinite(st.max_rate_norm))
             << what;
-        Report("momentum_drift_" + what, st.momentum_drift);
+        ReportServo("momentum_drift_" + what, st.momentum_drift);
       }
     }
   }
@@ -336,12 +336,12 @@ TEST(ServoLoop, BlowingUpCommandIsSaturatedAndCounted) {
   // ρ = 1e4: lee's null motion asks for rates far beyond any gimbal; the servo's 1 rad/s limit
   // clips every component, counts the substeps, and momentum is still conserved.
   const SpacecraftRunStats st = RunLoop(Law("lee", IndexId::kV1, 1e4), 0.025, 20, 0.05, 0.5, 1.0);
-  Report("saturated_steps", st.saturated_steps);
+  ReportServo("saturated_steps", st.saturated_steps);
   EXPECT_GT(st.saturated_steps, 0);
   EXPECT_LE(st.max_rate_norm, 2.0 + 1e-9);  // √4 × 1 rad/s
   EXPECT_TRUE(st.final_omega.allFinite() && std::isfinite(st.momentum_drift));
   // The clipped command switches within steps: RK4 loses its order there (drift reported only).
-  Report("saturated_momentum_drift", st.momentum_drift);
+  ReportServo("saturated_momentum_drift", st.momentum_drift);
   const SpacecraftRunStats smooth =
       RunLoop(Law("lee", IndexId::kV1, 0.01), 0.025, 20, 0.05, 0.5, 1.0);
   EXPECT_EQ(smooth.saturated_steps, 0);

@@ -19,14 +19,14 @@ namespace {
 
 using cmglab::HalfPlaneAngle;
 
-__float128 Abs(__float128 x) { return x < 0 ? -x : x; }
+__float128 AbsQ(__float128 x) { return x < 0 ? -x : x; }
 
 // |got − exact| in units of the last place of the exact value rounded to double.
-double UlpError(double got, __float128 exact) {
+double AngleUlpError(double got, __float128 exact) {
   const double e = static_cast<double>(exact);
   if (e == 0) return got == 0 ? 0 : std::numeric_limits<double>::infinity();
   const double ulp = std::nextafter(std::abs(e), INFINITY) - std::abs(e);
-  return static_cast<double>(Abs(static_cast<__float128>(got) - exact)) / ulp;
+  return static_cast<double>(AbsQ(static_cast<__float128>(got) - exact)) / ulp;
 }
 
 // The bound, 7 ulp, is the header's error analysis (≤ 6.5 ulp) rounded up.
@@ -39,7 +39,7 @@ double WorstUlp(const std::vector<double>& x, const std::vector<double>& y) {
     const Eigen::Array4d ys(y[k], y[k + 1], y[k + 2], y[k + 3]);
     const Eigen::Array4d d = HalfPlaneAngle(xs, ys);
     for (int i = 0; i < 4; ++i) {
-      const double err = UlpError(d[i], atan2q(static_cast<__float128>(ys[i]), xs[i]));
+      const double err = AngleUlpError(d[i], atan2q(static_cast<__float128>(ys[i]), xs[i]));
       EXPECT_LE(err, 7.0) << "x = " << xs[i] << ", y = " << ys[i] << ", got " << d[i];
       worst = std::max(worst, err);
     }

@@ -38,7 +38,9 @@ TEST(IndexRegistry, FamiliesAndFlags) {
   for (const IndexInfo& info : AllIndices()) {
     EXPECT_EQ(names[static_cast<size_t>(info.id)], info.name);
     EXPECT_EQ(IndexIdFromString(info.name), info.id);
-    if (*info.alias) EXPECT_EQ(IndexIdFromString(info.alias), info.id);
+    if (*info.alias) {
+      EXPECT_EQ(IndexIdFromString(info.alias), info.id);
+    }
   }
   EXPECT_EQ(IndexIdFromString("v3"), IndexId::kV3);
   EXPECT_EQ(IndexIdFromString("LOGDET"), IndexId::kV3);

@@ -81,9 +81,9 @@ std::vector<Eigen::VectorXd> Configurations() {
   return v;
 }
 
-using Param = std::tuple<IndexId, HessianMode>;
+using LimiterParam = std::tuple<IndexId, HessianMode>;
 
-class LimitedIndexTest : public ::testing::TestWithParam<Param> {};
+class LimitedIndexTest : public ::testing::TestWithParam<LimiterParam> {};
 
 TEST_P(LimitedIndexTest, LimitedDerivativesAreScaledUnlimitedOnes) {
   const auto [id, mode] = GetParam();

@@ -1,4 +1,4 @@
-// Results survive interruption (README "Interrupted runs"): `cmglab run` and `cmglab sweep` are
+// Results survive interruption (docs/cli.md, "Interrupted runs"): `cmglab run` and `cmglab sweep` are
 // killed at random moments (seeded) with SIGINT, SIGTERM and SIGKILL while they replace a result;
 // after each kill the output folder must hold exactly the previous complete result or the new
 // one (same file list, same bytes), SIGINT/SIGTERM must exit 130/143 leaving no staging folder,

@@ -1,8 +1,8 @@
-// No NaN anywhere (README "At and near singularity nothing is NaN"; law.hpp "a law never returns a
+// No NaN anywhere (docs/steering.md, "Numerical safeguards"; law.hpp "a law never returns a
 // non-finite rate"): every index of the registry (both Hessian modes, limiter off and on) and every
 // law of the registry, at 10⁵ states of the paper's pyramid (fixed-size path) — half uniformly
 // random, half constructed singular or near-singular — and at fewer states of pyramid6 and roof4
-// (dynamic-size path). +∞ is accepted only where the README documents it: the value of V1–V3 and
+// (dynamic-size path). +∞ is accepted only where docs/steering.md documents it: the value of V1–V3 and
 // the condition number at an exact singularity (the `singular` flag set).
 //
 // Singular states: for a unit u, f_i(γ)ᵀu = 0 for every CMG makes u orthogonal to the range of F,

@@ -13,7 +13,7 @@
 namespace {
 namespace fs = std::filesystem;
 
-std::string Read(const fs::path& p) {
+std::string ReadBytes(const fs::path& p) {
   std::ifstream in(p, std::ios::binary);
   std::stringstream ss;
   ss << in.rdbuf();
@@ -26,7 +26,7 @@ std::map<std::string, std::string> Snapshot(const fs::path& dir) {
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
     if (!e.is_regular_file()) continue;
     const std::string rel = fs::relative(e.path(), dir).string();
-    std::string text = Read(e.path());
+    std::string text = ReadBytes(e.path());
     if (e.path().extension() == ".csv") {
       std::istringstream in(text);
       std::string line, out;

@@ -37,7 +37,7 @@ State At(const Array& a, const Eigen::VectorXd& g) {
   }
   return s;
 }
-double Sigma3(const Array& a, const Eigen::VectorXd& g) {
+double NullMotionSigma3(const Array& a, const Eigen::VectorXd& g) {
   return Eigen::JacobiSVD<Eigen::MatrixXd>(At(a, g).F).singularValues()[2];
 }
 
@@ -64,7 +64,7 @@ TEST(SingularityNullMotion, DegenerateHyperbolicKeepsSigma3ToSecondOrder) {
   eps[gb[2]] = -1;
   Eigen::VectorXd g0 = SingularGimbalAngles(a, u, eps);
   g0[ga[0]] = 0.3, g0[ga[1]] = 1.7, g0[ga[2]] = -2.0;
-  ASSERT_LT(Sigma3(a, g0), 1e-14);
+  ASSERT_LT(NullMotionSigma3(a, g0), 1e-14);
 
   const SingularityInfo<kDynamic> info = ClassifySingularity(a, g0);
   EXPECT_TRUE(info.singular);
@@ -97,10 +97,10 @@ TEST(SingularityNullMotion, DegenerateHyperbolicKeepsSigma3ToSecondOrder) {
   const Vec3 h0 = st.H.rowwise().sum();
   for (double s : {1e-3, 1e-4}) {
     const Eigen::VectorXd g = NullMotion(a, g0, d0, s);
-    EXPECT_LT(Sigma3(a, g), 10 * s * s) << "s = " << s;
+    EXPECT_LT(NullMotionSigma3(a, g), 10 * s * s) << "s = " << s;
     EXPECT_LT((At(a, g).H.rowwise().sum() - h0).norm(), 10 * s * s * s);
     const Eigen::VectorXd g1 = NullMotion(a, g0, d1, s);
-    EXPECT_NEAR(Sigma3(a, g1) / s, qlam, 0.05 * qlam) << "s = " << s;
+    EXPECT_NEAR(NullMotionSigma3(a, g1) / s, qlam, 0.05 * qlam) << "s = " << s;
     EXPECT_LT((At(a, g1).H.rowwise().sum() - h0).norm(), 100 * s * s * s);
   }
 }

@@ -18,7 +18,7 @@ namespace cmglab {
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kDeg = kPi / 180;
+constexpr double kDegree = kPi / 180;
 const double kPaperBeta = std::acos(1.0 / std::sqrt(3.0));
 
 Eigen::MatrixXd TorqueMatrix(const Array& a, const Eigen::VectorXd& gamma) {
@@ -84,7 +84,7 @@ TEST(SingularSurfaces, DirectionAlongAGimbalAxis) {
 // so r(x) = h(x) = Σ_i |g_i × x| = 1 + 1 + cos β + cos β (|g_i × x| = 1 for g_2, g_4 ⊥ x and
 // √(1 − sin²β) = cos β for g_1, g_3). Along z: Σ |g_i × z| = 4 sin β.
 TEST(Envelope, PyramidClosedForm) {
-  for (double beta : {kPaperBeta, std::acos(0.6), 30 * kDeg}) {
+  for (double beta : {kPaperBeta, std::acos(0.6), 30 * kDegree}) {
     const Array a = MakePyramid(4, beta);
     double sum = 0;
     for (int i = 0; i < 4; ++i) sum += a.g().col(i).cross(Vec3::UnitX()).norm();

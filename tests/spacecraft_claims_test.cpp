@@ -24,7 +24,7 @@
 namespace cmglab::test {
 namespace {
 
-void Report(const std::string& key, double value) {
+void ReportClaims(const std::string& key, double value) {
   ::testing::Test::RecordProperty(key, std::to_string(value));
   std::cout << "[ measured ] " << key << " = " << value << std::endl;
 }
@@ -62,17 +62,10 @@ struct Output {
   }
 };
 
-std::string Toml() { return ReadFile(ExperimentsDir() / "spacecraft_control.toml"); }
-
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const size_t at = s.find(from);
-  if (at == std::string::npos) throw std::runtime_error("'" + from + "' not in the TOML");
-  return s.replace(at, from.size(), to);
-}
 
 class SpacecraftClaims : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() { out_ = new Output("default", Toml()); }
+  static void SetUpTestSuite() { out_ = new Output("default", SpacecraftControlToml()); }
   static void TearDownTestSuite() { delete out_; }
   static Output* out_;
 };
@@ -95,12 +88,12 @@ TEST_F(SpacecraftClaims, V1PeakRateAtStartFromI1) {
   const double p2 = PeakRateAtStart(out_->Series("I1", "lee-V2"));
   const double p3 = PeakRateAtStart(out_->Series("I1", "lee-V3"));
   const double p0 = PeakRateAtStart(out_->Series("I1", "pinv"));
-  Report("I1_peak_rate_start_pinv", p0);
-  Report("I1_peak_rate_start_V1", p1);
-  Report("I1_peak_rate_start_V2", p2);
-  Report("I1_peak_rate_start_V3", p3);
+  ReportClaims("I1_peak_rate_start_pinv", p0);
+  ReportClaims("I1_peak_rate_start_V1", p1);
+  ReportClaims("I1_peak_rate_start_V2", p2);
+  ReportClaims("I1_peak_rate_start_V3", p3);
   const double ratio = p1 / std::max(p2, p3);
-  Report("I1_peak_rate_start_ratio_V1_over_V2V3", ratio);
+  ReportClaims("I1_peak_rate_start_ratio_V1_over_V2V3", ratio);
   EXPECT_NEAR(p1, std::stod(out_->Row("I1", "lee-V1").at("max_rate_norm_start")), 1e-15);
   // The paper's criterion, recorded: it fails with the chosen ρ.
   EXPECT_LT(ratio, kFarLarger) << "claim 1 now holds with the chosen rho: update this test";
@@ -119,7 +112,7 @@ TEST_F(SpacecraftClaims, V1PeakRateAtStartFromI1) {
   ASSERT_GE(at.size(), 5u);
   for (const auto& [rho, q] : at) {
     const double rr = q[0] / std::max(q[1], q[2]);
-    Report("I1_equal_rho_" + FormatNumber(rho) + "_ratio", rr);
+    ReportClaims("I1_equal_rho_" + FormatNumber(rho) + "_ratio", rr);
     if (rho >= 0.01) {
       EXPECT_GE(rr, kFarLarger) << "at equal rho = " << rho;
     }
@@ -134,8 +127,8 @@ TEST_F(SpacecraftClaims, V2AndV3KeepConditionNumberBelowNoNullMotion) {
     const auto ka = a.Column("condition_number");
     double mean_a = 0, max_a = 0;
     for (double k : ka) mean_a += k / ka.size(), max_a = std::max(max_a, k);
-    Report(name + "_mean_condition_pinv", mean_a);
-    Report(name + "_max_condition_pinv", max_a);
+    ReportClaims(name + "_mean_condition_pinv", mean_a);
+    ReportClaims(name + "_max_condition_pinv", max_a);
     for (const char* c : {"lee-V2", "lee-V3"}) {
       const auto kv = out_->Series(ic, c).Column("condition_number");
       ASSERT_EQ(kv.size(), ka.size());
@@ -143,9 +136,9 @@ TEST_F(SpacecraftClaims, V2AndV3KeepConditionNumberBelowNoNullMotion) {
       long below = 0;
       for (size_t i = 0; i < kv.size(); ++i)
         mean_v += kv[i] / kv.size(), max_v = std::max(max_v, kv[i]), below += kv[i] <= ka[i];
-      Report(name + "_mean_condition_" + c, mean_v);
-      Report(name + "_max_condition_" + c, max_v);
-      Report(name + "_fraction_not_above_pinv_" + c, double(below) / kv.size());
+      ReportClaims(name + "_mean_condition_" + c, mean_v);
+      ReportClaims(name + "_max_condition_" + c, max_v);
+      ReportClaims(name + "_fraction_not_above_pinv_" + c, double(below) / kv.size());
       EXPECT_LT(mean_v, mean_a) << ic << " " << c;
       EXPECT_LE(max_v, max_a) << ic << " " << c;
     }
@@ -183,13 +176,13 @@ TEST_F(SpacecraftClaims, TrackingIsLawIndependentWhileTorqueIsMet) {
     } else {
       ++unmet;
       closest_unmet = std::min(closest_unmet, d);
-      Report("unmet_torque_deviation_" + id, d);
+      ReportClaims("unmet_torque_deviation_" + id, d);
     }
   }
-  Report("torque_exact_runs", exact);
-  Report("largest_deviation_torque_exact", worst);
-  Report("largest_deviation_torque_exact_max_rate_le_1", worst_slow);
-  Report("smallest_deviation_torque_unmet", closest_unmet);
+  ReportClaims("torque_exact_runs", exact);
+  ReportClaims("largest_deviation_torque_exact", worst);
+  ReportClaims("largest_deviation_torque_exact_max_rate_le_1", worst_slow);
+  ReportClaims("smallest_deviation_torque_unmet", closest_unmet);
   EXPECT_GE(exact, 15);
   EXPECT_GE(unmet, 6);
   EXPECT_GT(worst, kTracking) << "claim 3 now holds with tau_i = previous: update this test";
@@ -201,7 +194,7 @@ TEST_F(SpacecraftClaims, TrackingIsLawIndependentWhileTorqueIsMet) {
 // Claim 3 with τ_i resolved by fixed-point iteration (3 law evaluations per stage): holds.
 TEST(SpacecraftClaimsFixedPoint, TrackingIsLawIndependentWhileTorqueIsMet) {
   const Output out("fixed-point",
-                   Replace(Toml(), "tau_i = \"previous\"", "tau_i = \"fixed_point\""));
+                   ReplaceInToml(SpacecraftControlToml(), "tau_i = \"previous\"", "tau_i = \"fixed_point\""));
   double worst = 0;
   int exact = 0;
   for (const auto& r : out.summary.rows) {
@@ -211,8 +204,8 @@ TEST(SpacecraftClaimsFixedPoint, TrackingIsLawIndependentWhileTorqueIsMet) {
     worst = std::max(worst, d);
     EXPECT_LE(d, kTracking) << r.at("initial") << " " << r.at("case");
   }
-  Report("fixed_point_torque_exact_runs", exact);
-  Report("fixed_point_largest_deviation_torque_exact", worst);
+  ReportClaims("fixed_point_torque_exact_runs", exact);
+  ReportClaims("fixed_point_largest_deviation_torque_exact", worst);
   EXPECT_GE(exact, 15);
 }
 
@@ -236,7 +229,7 @@ TEST_F(SpacecraftClaims, ChosenRhoFollowsTheCriterion) {
     const double expect = best_rho >= 0 ? best_rho : least_rate_rho;
     ASSERT_TRUE(chosen.count(index)) << index;
     EXPECT_EQ(chosen[index], expect) << index;
-    Report("chosen_rho_" + index, chosen[index]);
+    ReportClaims("chosen_rho_" + index, chosen[index]);
     for (const char* ic : {"I1", "I2"}) {
       const auto& row = out_->Row(ic, "lee-" + index);
       EXPECT_EQ(std::stod(row.at("rho")), chosen[index]) << "main case uses the chosen rho";

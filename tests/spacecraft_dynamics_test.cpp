@@ -21,7 +21,7 @@
 namespace cmglab::test {
 namespace {
 
-void Report(const std::string& key, double value) {
+void ReportDynamics(const std::string& key, double value) {
   ::testing::Test::RecordProperty(key, std::to_string(value));
   std::cout << "[ measured ] " << key << " = " << value << std::endl;
 }
@@ -196,8 +196,8 @@ PrescribedRunResult Prescribed(InertiaModel model, double dt, double duration) {
 // at 0.01 s it is ~3e-8, at 0.0025 s ~3e-11 — the bound 1e-9 with a margin of ~30.
 TEST(SpacecraftConservation, ConsistentModelConservesMomentumOver1000s) {
   const PrescribedRunResult r = Prescribed(InertiaModel::kConsistent, 0.0025, 1000);
-  Report("consistent_momentum_norm", r.initial_momentum_norm);
-  Report("consistent_max_relative_drift_dt0.0025", r.max_relative_drift);
+  ReportDynamics("consistent_momentum_norm", r.initial_momentum_norm);
+  ReportDynamics("consistent_max_relative_drift_dt0.0025", r.max_relative_drift);
   ASSERT_EQ(r.steps, 400000);
   EXPECT_GT(r.initial_momentum_norm, 100) << "the CMG momentum should dominate |L|";
   EXPECT_LE(r.max_relative_drift, 1e-9) << "|L| drifted by " << r.max_relative_drift;
@@ -206,8 +206,8 @@ TEST(SpacecraftConservation, ConsistentModelConservesMomentumOver1000s) {
 TEST(SpacecraftConservation, Rk4DriftConvergesAtFourthOrderOrBetter) {
   const double coarse = Prescribed(InertiaModel::kConsistent, 0.02, 200).max_relative_drift;
   const double fine = Prescribed(InertiaModel::kConsistent, 0.01, 200).max_relative_drift;
-  Report("drift_dt0.02_200s", coarse);
-  Report("drift_dt0.01_200s", fine);
+  ReportDynamics("drift_dt0.02_200s", coarse);
+  ReportDynamics("drift_dt0.01_200s", fine);
   EXPECT_GT(coarse / fine, 14.0) << "halving dt should cut the RK4 error by ~16-32";
 }
 
@@ -216,8 +216,8 @@ TEST(SpacecraftConservation, Rk4DriftConvergesAtFourthOrderOrBetter) {
 TEST(SpacecraftConservation, PaperModelDriftIsReported) {
   const PrescribedRunResult paper = Prescribed(InertiaModel::kPaper, 0.0025, 1000);
   const PrescribedRunResult consistent = Prescribed(InertiaModel::kConsistent, 0.0025, 1000);
-  Report("paper_max_relative_drift_dt0.0025", paper.max_relative_drift);
-  Report("paper_final_relative_drift_dt0.0025", paper.final_relative_drift);
+  ReportDynamics("paper_max_relative_drift_dt0.0025", paper.max_relative_drift);
+  ReportDynamics("paper_final_relative_drift_dt0.0025", paper.final_relative_drift);
   EXPECT_TRUE(std::isfinite(paper.max_relative_drift));
   EXPECT_GT(paper.max_relative_drift, 100 * consistent.max_relative_drift)
       << "the paper model's drift is a model property, not RK4's";
@@ -385,7 +385,7 @@ TEST(ClosedLoop, RunTracksClosedFormSolution) {
     for (int i = 0; i < 3; ++i)
       worst = std::max(worst, std::abs(r.series.omega[3 * j + i] - ideal[i]));
   }
-  Report("closed_loop_vs_closed_form_dt0.1", worst);
+  ReportDynamics("closed_loop_vs_closed_form_dt0.1", worst);
   EXPECT_LT(worst, 1e-8);
 }
 

@@ -9,13 +9,6 @@
 namespace cmglab::test {
 namespace {
 
-std::string Toml() { return ReadFile(ExperimentsDir() / "spacecraft_control.toml"); }
-
-std::string Replace(std::string s, const std::string& from, const std::string& to) {
-  const size_t at = s.find(from);
-  if (at == std::string::npos) throw std::runtime_error("'" + from + "' not in the TOML");
-  return s.replace(at, from.size(), to);
-}
 
 // Runs TOML text in a fresh folder (quick, no plots); returns the folder.
 std::filesystem::path RunToml(const TempDir& dir, const std::string& text, bool quick = true) {
@@ -36,7 +29,7 @@ std::string ErrorOf(const std::string& text) {
 }
 
 TEST(SpacecraftExperiment, UnknownKeysAndBadValuesAreErrors) {
-  const std::string base = Toml();
+  const std::string base = SpacecraftControlToml();
   struct Bad {
     std::string from, to, expect;
   };
@@ -66,7 +59,7 @@ TEST(SpacecraftExperiment, UnknownKeysAndBadValuesAreErrors) {
        "inertia_model = \"paper\"\ncontrol_sampling = \"zero_order_hold\"", "needs a gimbal servo"},
   };
   for (const auto& b : bad) {
-    const std::string e = ErrorOf(Replace(base, b.from, b.to));
+    const std::string e = ErrorOf(ReplaceInToml(base, b.from, b.to));
     EXPECT_NE(e.find(b.expect), std::string::npos)
         << "replacing '" << b.from << "' should fail naming '" << b.expect << "', got: " << e;
   }
@@ -74,7 +67,7 @@ TEST(SpacecraftExperiment, UnknownKeysAndBadValuesAreErrors) {
 
 TEST(SpacecraftExperiment, QuickRunWritesTheFilesAndColumns) {
   TempDir dir("sc-quick");
-  const auto out = RunToml(dir, Toml());
+  const auto out = RunToml(dir, SpacecraftControlToml());
   for (const char* f : {"summary.csv", "summary.md", "rho_sweep.csv", "series_I1_pinv.csv",
                         "series_I2_lee-V3.csv", "series_I1_lee-V1-rl0.5.csv"})
     EXPECT_TRUE(std::filesystem::exists(out / f)) << f;
@@ -103,7 +96,7 @@ TEST(SpacecraftExperiment, QuickRunWritesTheFilesAndColumns) {
 
 TEST(SpacecraftExperiment, ResultsAreBitReproducible) {
   TempDir a("sc-repro-a"), b("sc-repro-b");
-  const auto out_a = RunToml(a, Toml()), out_b = RunToml(b, Toml());
+  const auto out_a = RunToml(a, SpacecraftControlToml()), out_b = RunToml(b, SpacecraftControlToml());
   std::set<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(out_a))
     names.insert(e.path().filename().string());
@@ -114,10 +107,10 @@ TEST(SpacecraftExperiment, ResultsAreBitReproducible) {
 
 TEST(SpacecraftExperiment, ExternalTorqueAndConsistentModelRun) {
   TempDir dir("sc-torque");
-  std::string t = Replace(Toml(), "amplitude = [0, 0, 0]", "amplitude = [0.5, 0, 0]");
-  t = Replace(t, "frequency = [0, 0, 0]", "frequency = [0.05, 0, 0]");
-  t = Replace(t, "inertia_model = \"paper\"", "inertia_model = \"consistent\"");
-  t = Replace(t, "enabled = true", "enabled = false");
+  std::string t = ReplaceInToml(SpacecraftControlToml(), "amplitude = [0, 0, 0]", "amplitude = [0.5, 0, 0]");
+  t = ReplaceInToml(t, "frequency = [0, 0, 0]", "frequency = [0.05, 0, 0]");
+  t = ReplaceInToml(t, "inertia_model = \"paper\"", "inertia_model = \"consistent\"");
+  t = ReplaceInToml(t, "enabled = true", "enabled = false");
   const auto out = RunToml(dir, t);
   EXPECT_FALSE(std::filesystem::exists(out / "rho_sweep.csv"));
   const Csv s = ReadCsv(out / "summary.csv");

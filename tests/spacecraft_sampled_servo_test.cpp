@@ -24,14 +24,14 @@
 namespace cmglab::test {
 namespace {
 
-void Report(const std::string& key, double value) {
+void ReportSampled(const std::string& key, double value) {
   ::testing::Test::RecordProperty(key, std::to_string(value));
   std::cout << "[ measured ] " << key << " = " << value << std::endl;
 }
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-SpacecraftModel<4> Model() {
+SpacecraftModel<4> SampledModel() {
   SpacecraftParameters p;
   p.inertia = InertiaModel::kConsistent;
   return SpacecraftModel<4>(MakePyramid(4, kDefaultSkew), p);
@@ -39,7 +39,7 @@ SpacecraftModel<4> Model() {
 
 VecN<4> I2() { return VecN<4>(10, 55, 45, -10) * kDeg; }
 
-LawOptions Law(const std::string& name) {
+LawOptions SampledLaw(const std::string& name) {
   LawOptions o;
   o.law = name;
   return o;
@@ -61,15 +61,15 @@ SpacecraftRunOptions Committed(double duration) {
 
 SpacecraftRunStats RunLoop(const std::string& law, const VecN<4>& gamma0,
                            const SpacecraftRunOptions& o) {
-  const auto l = MakeSteeringLaw<4>(Law(law));
-  return RunRateControl<4>(*l, Model(), gamma0, Vec3(0.01, 0.05, -0.01), o).stats;
+  const auto l = MakeSteeringLaw<4>(SampledLaw(law));
+  return RunRateControl<4>(*l, SampledModel(), gamma0, Vec3(0.01, 0.05, -0.01), o).stats;
 }
 
 TEST(SampledServo, CommittedSettingConservesMomentumFromI2WithTheClipCounted) {
   for (const char* law : {"pinv", "lg"}) {
     const SpacecraftRunStats st = RunLoop(law, I2(), Committed(200));
-    Report(std::string("zoh_drift_I2_") + law, st.momentum_drift);
-    Report(std::string("zoh_substeps_I2_") + law, st.rk4_substeps);
+    ReportSampled(std::string("zoh_drift_I2_") + law, st.momentum_drift);
+    ReportSampled(std::string("zoh_substeps_I2_") + law, st.rk4_substeps);
     EXPECT_LE(st.momentum_drift, 1e-9) << law;
     EXPECT_GT(st.saturated_steps, 0) << law << ": the 2 rad/s limit was hit and counted";
     EXPECT_EQ(st.unresolved_substeps, 0) << law << ": smooth between samples";
@@ -90,7 +90,7 @@ TEST(SampledServo, DriftFallsAtRk4OrderAsTheSubstepShrinks) {
     o.servo.step_tolerance = 0;
     o.servo.max_step_ratio = r;
     const SpacecraftRunStats st = RunLoop("pinv", I2(), o);
-    Report("zoh_fixed_drift_ratio_" + std::to_string(r), st.momentum_drift);
+    ReportSampled("zoh_fixed_drift_ratio_" + std::to_string(r), st.momentum_drift);
     EXPECT_GT(st.saturated_steps, 0) << r;
     EXPECT_GT(st.momentum_drift, 1e-14) << "drift at the rounding floor: the slope is meaningless";
     x.push_back(std::log(r));
@@ -103,7 +103,7 @@ TEST(SampledServo, DriftFallsAtRk4OrderAsTheSubstepShrinks) {
     sx += x[i], sy += y[i], sxx += x[i] * x[i], sxy += x[i] * y[i];
   }
   const double slope = (n * sxy - sx * sy) / (n * sxx - sx * sx);
-  Report("zoh_drift_order", slope);
+  ReportSampled("zoh_drift_order", slope);
   EXPECT_GT(slope, 3.5);
   EXPECT_LT(slope, 5.0);
   // The state converges too (same sampled trajectory): successive differences of ω(80 s) fall by
@@ -111,7 +111,7 @@ TEST(SampledServo, DriftFallsAtRk4OrderAsTheSubstepShrinks) {
   for (size_t i = 0; i + 2 < final_omega.size(); ++i) {
     const double a = (final_omega[i] - final_omega[i + 1]).norm();
     const double b = (final_omega[i + 1] - final_omega[i + 2]).norm();
-    Report("zoh_omega_difference_ratio_" + std::to_string(i), a / b);
+    ReportSampled("zoh_omega_difference_ratio_" + std::to_string(i), a / b);
     EXPECT_GT(a / b, 8.0) << i;
   }
 }
@@ -120,7 +120,7 @@ TEST(SampledServo, DriftFallsAtRk4OrderAsTheSubstepShrinks) {
 // period: from I1 (lee-V3, ρ = 0.1, no clipping) the difference of ω(20 s) between the sampled
 // and the continuous controller falls like dt (slope of log difference against log dt ≈ 1).
 TEST(SampledServo, ApproachesTheContinuousControllerLinearlyInDt) {
-  LawOptions lo = Law("lee");
+  LawOptions lo = SampledLaw("lee");
   lo.index = IndexId::kV3;
   lo.rho = 0.1;
   const auto law = MakeSteeringLaw<4>(lo);
@@ -130,7 +130,7 @@ TEST(SampledServo, ApproachesTheContinuousControllerLinearlyInDt) {
     o.dt = dt;
     o.control_sampling = sampling;
     const SpacecraftRunStats st =
-        RunRateControl<4>(*law, Model(), i1, Vec3(0.01, 0.05, -0.01), o).stats;
+        RunRateControl<4>(*law, SampledModel(), i1, Vec3(0.01, 0.05, -0.01), o).stats;
     EXPECT_EQ(st.saturated_steps, 0);
     EXPECT_LE(st.momentum_drift, 1e-9);
     return st.final_omega;
@@ -139,11 +139,11 @@ TEST(SampledServo, ApproachesTheContinuousControllerLinearlyInDt) {
   std::vector<double> e;
   for (double dt : {0.1, 0.05, 0.025}) {
     e.push_back((final_omega(ControlSampling::kZeroOrderHold, dt) - continuous).norm());
-    Report("zoh_minus_continuous_dt_" + std::to_string(dt), e.back());
+    ReportSampled("zoh_minus_continuous_dt_" + std::to_string(dt), e.back());
   }
   for (size_t i = 0; i + 1 < e.size(); ++i) {
     const double order = std::log2(e[i] / e[i + 1]);
-    Report("zoh_sampling_order_" + std::to_string(i), order);
+    ReportSampled("zoh_sampling_order_" + std::to_string(i), order);
     EXPECT_GT(order, 0.8) << i;
     EXPECT_LT(order, 1.3) << i;
   }

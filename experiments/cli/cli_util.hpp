@@ -18,7 +18,7 @@ class UsageError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-// JSON has no infinity: +∞ → "inf", −∞ → "-inf" (documented in the README); finite numbers are
+// JSON has no infinity: +∞ → "inf", −∞ → "-inf" (documented in docs/cli.md); finite numbers are
 // written at full precision (shortest round-trip form).
 nlohmann::ordered_json Num(double x);
 nlohmann::ordered_json Vector(const Eigen::VectorXd& v);

@@ -21,7 +21,7 @@ Action AddSingular(CLI::App& app);     // singular.cpp: classify a (near-)singul
 Action AddEnvelope(CLI::App& app);     // envelope.cpp: envelope radius along a direction, JSON
 
 // program.cpp: parses argv and runs the chosen command's action, with the error contract of
-// the README (bad input: one line "cmglab: error: …" on stderr, exit status 2). Returns the exit
+// docs/cli.md (bad input: one line "cmglab: error: …" on stderr, exit status 2). Returns the exit
 // status.
 int RunProgram(CLI::App& app, const std::vector<Action>& actions, int argc, char** argv);
 

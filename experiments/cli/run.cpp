@@ -71,10 +71,38 @@ class Progress {
     if (tty_) std::cerr << "\r\033[K";
     std::cerr << s << std::endl;
   }
+  // The experiments' processes (reproduce): a line for each one that exits; on a terminal also
+  // one updating line (done, running, elapsed), otherwise a plain status line every 30 s.
+  void Processes(const ProcessesStatus& st) {
+    std::string running;
+    for (const auto& f : st.running) running += (running.empty() ? "" : ", ") + f.stem().string();
+    const std::string status = std::to_string(st.done) + "/" + std::to_string(st.total) +
+                               " done, running: " + (running.empty() ? "-" : running) + ", " +
+                               Clock(st.elapsed_s) + " elapsed";
+    if (st.finished) {
+      Line("cmglab: " + st.finished->file.filename().string() +
+           (st.finished->exit_status == 0 ? " done" : " failed") + " in " +
+           Clock(st.finished->seconds) + (tty_ ? "" : "; " + status));
+    } else if (!tty_ && st.elapsed_s - last_plain_ < 30) {
+      return;
+    } else if (!tty_) {
+      last_plain_ = st.elapsed_s;
+      Line("cmglab: " + status);
+      return;
+    }
+    if (tty_) std::cerr << "\r  " << status << "\033[K" << std::flush;
+  }
 
  private:
+  static std::string Clock(double s) {
+    const long t = static_cast<long>(s + 0.5);
+    const std::string sec = std::to_string(t % 60);
+    return std::to_string(t / 60) + ":" + (sec.size() < 2 ? "0" : "") + sec;
+  }
+
   int total_, done_ = 0;
   bool tty_;
+  double last_plain_ = 0;
 };
 }  // namespace
 
@@ -103,8 +131,10 @@ Action AddReproduce(CLI::App& app) {
                   (a->jobs > 0 ? std::to_string(a->jobs) : std::string("all")) + " at a time");
     // Each experiment is `cmglab run FILE` in a child process: concurrent, and bit for bit what a
     // serial run writes. The benchmark pass runs afterwards, alone, so its timings are undisturbed.
-    for (const ExperimentProcess& r : RunExperimentProcesses(
-             std::filesystem::read_symlink("/proc/self/exe"), files, ctx, a->jobs)) {
+    const auto results = RunExperimentProcesses(
+        std::filesystem::read_symlink("/proc/self/exe"), files, ctx, a->jobs,
+        [&progress](const ProcessesStatus& st) { progress.Processes(st); });
+    for (const ExperimentProcess& r : results) {
       std::istringstream log(r.log);
       for (std::string line; std::getline(log, line);) progress.Line(line);
       if (r.exit_status != 0) {

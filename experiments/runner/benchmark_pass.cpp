@@ -44,11 +44,11 @@ std::string CpuName() {
   return "unknown CPU";
 }
 
-struct Inputs {
+struct PassInputs {
   ArrayModel<4> model{MakePyramid(4, kDefaultSkew)};
   std::vector<Eigen::Vector4d> gammas;
   std::vector<Eigen::Vector3d> torques;
-  Inputs() {
+  PassInputs() {
     std::mt19937_64 rng(7);
     std::uniform_real_distribution<double> a(-3.14159, 3.14159), u(-1, 1);
     for (int i = 0; i < 64; ++i) {
@@ -74,7 +74,7 @@ BenchmarkPass RunBenchmarkPass(bool quick) {
     initialised = true;
   }
   const double min_time = quick ? 0.005 : 0.05;
-  auto inputs = std::make_shared<Inputs>();
+  auto inputs = std::make_shared<PassInputs>();
   for (const IndexInfo& info : AllIndices()) {
     for (HessianMode mode : {HessianMode::kExact, HessianMode::kPaper}) {
       for (Order order : {Order::kValue, Order::kGradient, Order::kHessian}) {

@@ -145,7 +145,9 @@ Table IndicesTable(const Inputs& in, const std::filesystem::path& src, Bests* be
            "LOC shared", "Pearson with cond (4.1)", "Spearman with cond (4.1)",
            "max torque err (4.2)", "RMS torque err (4.2)", "max cond (4.2)", "peak rate I1 (4.3)",
            "peak cond I1", "mean cond I1", "peak rate I2", "peak cond I2", "mean cond I2"},
-          2};
+          2,
+          {},
+          {}};
   for (const IndexInfo& info : AllIndices()) {
     int own = 0;
     for (const auto& e : std::filesystem::directory_iterator(src)) {
@@ -207,7 +209,9 @@ Table FormulationsTable(const Inputs& in) {
           {"formulation", "index", "steps (4.2)", "step ns", "fallback steps (4.2)",
            "max rate deviation from eq. 7 (4.2)", "max torque err (4.2)", "max cond (4.2)",
            "mean solve us (4.2)"},
-          2};
+          2,
+          {},
+          {}};
   for (const auto& b : SteeringBackendNames()) {
     for (const char* idx : {"V1", "V2", "V3"}) {
       // The analytic comparison uses the exact Hessian, as the back-ends do (V3: modes agree).
@@ -234,7 +238,10 @@ Table BaselinesTable(const Inputs& in, Bests* best) {
   Table t{"baselines",
           {"law", "step ns", "max torque err (4.2)", "RMS torque err (4.2)", "max cond (4.2)",
            "peak rate I1 (4.3)", "peak cond I1", "peak rate I2", "peak cond I2",
-           "Monte Carlo median max torque err"}};
+           "Monte Carlo median max torque err"},
+          1,
+          {},
+          {}};
   for (const std::string& law : SteeringLawNames()) {
     if (FindSteeringLaw(law)->uses_index_derivatives) continue;
     best->base_err.Offer(law, in.Tg(law, "max_torque_error"));

@@ -11,14 +11,14 @@
 namespace cmglab {
 
 namespace {
-struct Settings {
+struct IndexComparisonSettings {
   Array array = MakePyramid(4, kDefaultSkew);
   std::vector<double> direction;
   double t_start = 0, t_end = 10, dt = 0.001, peak_window = 0.02;
 };
 
-Settings Read(const Config& cfg, const ExperimentContext& ctx) {
-  Settings s;
+IndexComparisonSettings ReadIndexComparison(const Config& cfg, const ExperimentContext& ctx) {
+  IndexComparisonSettings s;
   const ConfigTable root = cfg.Root();
   s.array = ReadArray(root.Table("array"));
   const ConfigTable tr = root.Table("trajectory");
@@ -52,7 +52,7 @@ struct Series {
   std::vector<std::vector<double>> values;  // values[j][k]: index j at point k
 };
 
-Series SampleTrajectory(const Settings& s, long points) {
+Series SampleTrajectory(const IndexComparisonSettings& s, long points) {
   const int n = s.array.size();
   const ArrayModel<kDynamic> model(s.array);
   Eigen::VectorXd dir(n);
@@ -148,7 +148,7 @@ std::string MeasuredClaims(const std::vector<std::vector<double>>& values) {
   return claims.str();
 }
 
-std::string SummaryMarkdown(const Settings& s, long points,
+std::string SummaryMarkdown(const IndexComparisonSettings& s, long points,
                             const std::vector<std::vector<std::string>>& md,
                             const std::string& claims) {
   std::ostringstream mdt;
@@ -170,7 +170,7 @@ std::string SummaryMarkdown(const Settings& s, long points,
 }  // namespace
 
 ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& ctx) {
-  const Settings s = Read(cfg, ctx);
+  const IndexComparisonSettings s = ReadIndexComparison(cfg, ctx);
   const long points = std::lround((s.t_end - s.t_start) / s.dt) + 1;
   Log(ctx, "index_comparison: " + std::to_string(points) + " configurations on " + s.array.name());
   const Series series = SampleTrajectory(s, points);

@@ -4,21 +4,44 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
+#include <chrono>
 #include <fstream>
 #include <map>
 #include <sstream>
 #include <stdexcept>
+#include <thread>
 
 #include "interrupt.hpp"
 
 namespace cmglab {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+
 struct Child {
   size_t index = 0;
   std::filesystem::path log;
+  Clock::time_point start;
 };
+
+double Seconds(Clock::time_point from, Clock::time_point to) {
+  return std::chrono::duration<double>(to - from).count();
+}
+
+ProcessesStatus Status(const std::vector<ExperimentProcess>& out, size_t done,
+                       const std::map<pid_t, Child>& running, Clock::time_point start) {
+  ProcessesStatus st;
+  st.total = out.size();
+  st.done = done;
+  std::vector<size_t> idx;
+  for (const auto& [pid, c] : running) idx.push_back(c.index);
+  std::sort(idx.begin(), idx.end());
+  for (size_t i : idx) st.running.push_back(out[i].file);
+  st.elapsed_s = Seconds(start, Clock::now());
+  return st;
+}
 
 std::filesystem::path LogPath(size_t i) {
   return std::filesystem::temp_directory_path() /
@@ -59,12 +82,14 @@ std::string ReadAndRemove(const std::filesystem::path& p) {
 
 std::vector<ExperimentProcess> RunExperimentProcesses(
     const std::filesystem::path& program, const std::vector<std::filesystem::path>& files,
-    const ExperimentContext& ctx, int jobs) {
+    const ExperimentContext& ctx, int jobs, const ProcessesObserver& observe) {
   std::vector<ExperimentProcess> out(files.size());
   for (size_t i = 0; i < files.size(); ++i) out[i].file = files[i];
   const size_t limit = jobs > 0 ? static_cast<size_t>(jobs) : files.size();
   std::map<pid_t, Child> running;
-  size_t next = 0;
+  size_t next = 0, done = 0;
+  const Clock::time_point start = Clock::now();
+  Clock::time_point last_report = start;
   while (next < files.size() || !running.empty()) {
     while (next < files.size() && running.size() < limit) {
       const std::filesystem::path log = LogPath(next);
@@ -76,29 +101,48 @@ std::vector<ExperimentProcess> RunExperimentProcesses(
       if (pid > 0) RegisterChild(pid);
       if (pid < 0) {
         out[next].log = "could not start " + program.string() + ": fork failed";
+        ++done;
       } else {
-        running[pid] = Child{next, log};
+        running[pid] = Child{next, log, Clock::now()};
       }
       ++next;
     }
     if (running.empty()) continue;
     int status = 0;
-    const pid_t done = ::waitpid(-1, &status, 0);
-    if (done < 0) {
+    // Polled, so that the observer gets its ticks while the children run.
+    const pid_t exited = ::waitpid(-1, &status, observe ? WNOHANG : 0);
+    if (exited == 0) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      if (Seconds(last_report, Clock::now()) >= 1.0) {
+        last_report = Clock::now();
+        observe(Status(out, done, running, start));
+      }
+      continue;
+    }
+    if (exited < 0) {
       if (errno == EINTR) continue;
       throw std::runtime_error("reproduce: waitpid failed");
     }
-    const auto it = running.find(done);
+    const auto it = running.find(exited);
     if (it == running.end()) continue;  // not one of ours (a plot script is waited for elsewhere)
     const Child c = it->second;
     running.erase(it);
-    UnregisterChild(done);
+    UnregisterChild(exited);
     {
       auto lock = LockCleanup();
       UnregisterCleanup(c.log);
     }
-    out[c.index].exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    out[c.index].log = ReadAndRemove(c.log);
+    ExperimentProcess& r = out[c.index];
+    r.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.log = ReadAndRemove(c.log);
+    r.seconds = Seconds(c.start, Clock::now());
+    ++done;
+    if (observe) {
+      ProcessesStatus st = Status(out, done, running, start);
+      st.finished = &r;
+      observe(st);
+      last_report = Clock::now();
+    }
   }
   return out;
 }

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -19,14 +20,26 @@ struct ExperimentProcess {
   std::filesystem::path file;
   int exit_status = -1;  // of `PROGRAM run FILE …`; -1 if it could not start or died of a signal
   std::string log;       // what it wrote on stderr
+  double seconds = 0;    // its wall time
 };
+
+// What RunExperimentProcesses reports while it runs, for a progress display: after every exit,
+// and about once a second in between (a tick).
+struct ProcessesStatus {
+  size_t total = 0, done = 0;
+  std::vector<std::filesystem::path> running;   // the files running now, in the order of FILES
+  double elapsed_s = 0;                         // since RunExperimentProcesses was called
+  const ExperimentProcess* finished = nullptr;  // the one that just exited; nullptr in a tick
+};
+using ProcessesObserver = std::function<void(const ProcessesStatus&)>;
 
 // Runs `PROGRAM run FILE --out CTX.out_dir [--quick] [--no-plots]` for each of FILES, at most JOBS
 // at once (JOBS <= 0: all at once). Returns when every child has exited, in the order of FILES.
 // The children are registered with the interrupt handling (interrupt.hpp): an interrupted
-// reproduce stops them, and each leaves its previous complete result.
+// reproduce stops them, and each leaves its previous complete result. OBSERVE, if set, is called
+// on the calling thread as ProcessesStatus says.
 std::vector<ExperimentProcess> RunExperimentProcesses(
     const std::filesystem::path& program, const std::vector<std::filesystem::path>& files,
-    const ExperimentContext& ctx, int jobs);
+    const ExperimentContext& ctx, int jobs, const ProcessesObserver& observe = {});
 
 }  // namespace cmglab

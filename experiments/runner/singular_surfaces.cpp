@@ -10,15 +10,15 @@
 namespace cmglab {
 namespace {
 
-struct Settings {
+struct SurfacesSettings {
   std::vector<Array> arrays;
   double beta_deg = 0;  // skew angle of every array, as given
   int directions = 2000;
   SingularityOptions options;
 };
 
-Settings Read(const Config& cfg, const ExperimentContext& ctx) {
-  Settings s;
+SurfacesSettings ReadSurfaces(const Config& cfg, const ExperimentContext& ctx) {
+  SurfacesSettings s;
   const ConfigTable root = cfg.Root();
   const ConfigTable arr = root.Table("array");
   const std::vector<std::string> names =
@@ -90,7 +90,7 @@ const std::vector<std::string>& SummaryHeader() {
 }
 
 // The summary row of array a: envelope radii, elliptic-free sphere, counts by type.
-std::vector<std::string> SummaryCells(const Settings& s, const Array& a,
+std::vector<std::string> SummaryCells(const SurfacesSettings& s, const Array& a,
                                       const std::vector<SurfacePoint>& pts,
                                       const InternalCounts& c) {
   const EllipticFreeSphere sphere = ComputeEllipticFreeSphere(a, pts, s.options);
@@ -113,7 +113,7 @@ std::vector<std::string> SummaryCells(const Settings& s, const Array& a,
           std::to_string(c.by_type[static_cast<int>(SingularityType::kDegenerate)])};
 }
 
-std::string SummaryMarkdown(const Settings& s, const std::vector<std::vector<std::string>>& md) {
+std::string SummaryMarkdown(const SurfacesSettings& s, const std::vector<std::vector<std::string>>& md) {
   std::ostringstream m;
   m << "# Singular surfaces\n\n"
     << s.directions << " singular directions u (Fibonacci lattice) x every sign pattern with "
@@ -129,7 +129,7 @@ std::string SummaryMarkdown(const Settings& s, const std::vector<std::vector<std
 }  // namespace
 
 ExperimentReport RunSingularSurfaces(const Config& cfg, const ExperimentContext& ctx) {
-  const Settings s = Read(cfg, ctx);
+  const SurfacesSettings s = ReadSurfaces(cfg, ctx);
   CsvWriter points({"array", "pattern", "negatives", "ux", "uy", "uz", "Hx", "Hy", "Hz", "type",
                     "degenerate_hyperbolic", "q_min", "q_max", "area_weight"});
   CsvWriter summary(SummaryHeader());

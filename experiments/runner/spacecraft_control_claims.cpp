@@ -11,7 +11,7 @@
 namespace cmglab::spacecraft_control {
 namespace {
 
-constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+constexpr double kNan = std::numeric_limits<double>::quiet_NaN();
 
 // Claim 1: V1's peak rate at the start against V2's and V3's (also at equal ρ, from the sweep).
 std::string ClaimPeakRate(const Settings& s, const std::vector<Ran>& ran,
@@ -39,7 +39,7 @@ std::string ClaimPeakRate(const Settings& s, const std::vector<Ran>& ran,
     for (size_t i = 0; i < s.initials.size(); ++i)
       if (s.initials[i].name == s.fig5_initial) i5 = i;
     for (double rho : s.rho.values) {
-      double q[3] = {nan, nan, nan};
+      double q[3] = {kNan, kNan, kNan};
       for (const auto& row : sweep)
         if (row.rho == rho && static_cast<int>(row.index) <= 2)
           q[static_cast<int>(row.index)] = row.per_initial[i5].max_rate_norm_start;

@@ -1,4 +1,4 @@
-// The TOML of experiment "spacecraft_control" (README, spacecraft_control.toml keys): every key
+// The TOML of experiment "spacecraft_control" (docs/experiments.md, spacecraft_control.toml keys): every key
 // read and checked here, the rest of the experiment sees only Settings.
 #include <algorithm>
 #include <cctype>

@@ -25,7 +25,7 @@ using bench::ScoreRow;
 
 constexpr double kDeg = std::numbers::pi / 180;
 
-struct Settings {
+struct BenchSettings {
   std::vector<CaseSpec> cases;
   std::vector<std::pair<std::string, LawOptions>> laws;
   std::vector<std::string> skipped;
@@ -154,8 +154,8 @@ CaseSpec ReadCase(const ConfigTable& t, const std::string& name) {
   return c;
 }
 
-Settings Read(const Config& cfg, const ExperimentContext& ctx) {
-  Settings s;
+BenchSettings ReadBench(const Config& cfg, const ExperimentContext& ctx) {
+  BenchSettings s;
   const ConfigTable root = cfg.Root();
   const ConfigTable cases = root.Table("case", true);
   const auto names = root.Strings("case_names", std::nullopt);
@@ -192,7 +192,7 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
 }
 
 // One (case, law) run, capped at the law's back-end's max_duration.
-bench::Trace RunCase(const Settings& s, const CaseSpec& c, const std::string& law_name,
+bench::Trace RunCase(const BenchSettings& s, const CaseSpec& c, const std::string& law_name,
                      const LawOptions& lo) {
   const auto bdit = s.backend_duration.find(lo.backend);
   const double cap = bdit == s.backend_duration.end() ? 0 : bdit->second;
@@ -204,12 +204,12 @@ bench::Trace RunCase(const Settings& s, const CaseSpec& c, const std::string& la
   }
 }
 
-bool IsFigureLaw(const Settings& s, const std::string& law_name) {
+bool IsFigureLaw(const BenchSettings& s, const std::string& law_name) {
   return std::find(s.figure_laws.begin(), s.figure_laws.end(), law_name) != s.figure_laws.end();
 }
 
 // steering_benchmarks.png from the staged files; a note when the plot script cannot run.
-void RunFigures(const Settings& s, const StagedDirectory& out, ExperimentReport* rep) {
+void RunFigures(const BenchSettings& s, const StagedDirectory& out, ExperimentReport* rep) {
   std::string cases, laws;
   for (const auto& c : s.cases) cases += (cases.empty() ? "" : ",") + c.name;
   for (const auto& l : s.figure_laws) laws += (laws.empty() ? "" : ",") + l;
@@ -222,7 +222,7 @@ void RunFigures(const Settings& s, const StagedDirectory& out, ExperimentReport*
 }  // namespace
 
 ExperimentReport RunSteeringBenchmarks(const Config& cfg, const ExperimentContext& ctx) {
-  const Settings s = Read(cfg, ctx);
+  const BenchSettings s = ReadBench(cfg, ctx);
   StagedDirectory out(ctx.out_dir, "steering_benchmarks");
   bench::Scorecard card(s.scoring);
   for (const CaseSpec& c : s.cases) {

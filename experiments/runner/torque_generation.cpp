@@ -15,7 +15,7 @@
 namespace cmglab {
 
 namespace {
-struct Settings {
+struct TorqueSettings {
   Array array = MakePyramid(4, kDefaultSkew);
   TorqueRunOptions run;
   Eigen::VectorXd gamma0;
@@ -28,8 +28,8 @@ struct Settings {
   std::map<std::string, double> backend_duration;
 };
 
-Settings Read(const Config& cfg, const ExperimentContext& ctx) {
-  Settings s;
+TorqueSettings ReadTorque(const Config& cfg, const ExperimentContext& ctx) {
+  TorqueSettings s;
   const ConfigTable root = cfg.Root();
   s.array = ReadArray(root.Table("array"));
   const int n = s.array.size();
@@ -74,7 +74,7 @@ Settings Read(const Config& cfg, const ExperimentContext& ctx) {
 
 // The scenario of one case (cmglab/sim/scenario.hpp): the gimbal-kinematics plant, u^c, explicit
 // Euler; a solver back-end's cases over its own horizon if the TOML gives one.
-Scenario CaseScenario(const Settings& s, const std::string& name, const LawOptions& o) {
+Scenario CaseScenario(const TorqueSettings& s, const std::string& name, const LawOptions& o) {
   Scenario sc = TorqueScenario(s.array, s.gamma0, s.torque, o, s.run);
   sc.name = name;
   if (const auto it = s.backend_duration.find(o.backend); it != s.backend_duration.end())
@@ -92,7 +92,7 @@ struct CaseRun {
 
 // Every case, concurrently (a back-end that is not thread-safe, Ipopt, one case at a time;
 // case_pool.hpp), into its own slot: the same bits for any thread count.
-std::vector<CaseRun> Compute(const Settings& s, const ExperimentContext& ctx) {
+std::vector<CaseRun> Compute(const TorqueSettings& s, const ExperimentContext& ctx) {
   return RunCasesConcurrently<CaseRun>(
       s.cases.size(), ctx.threads,
       [&](size_t i) { return !SteeringBackendIsThreadSafe(s.cases[i].second.backend); },
@@ -203,7 +203,7 @@ void LogCase(const ExperimentContext& ctx, const CaseRun& c) {
   Log(ctx, line.str());
 }
 
-std::string SummaryMarkdown(const Settings& s, const std::vector<std::string>& header,
+std::string SummaryMarkdown(const TorqueSettings& s, const std::vector<std::string>& header,
                             const std::vector<std::vector<std::string>>& rows) {
   std::ostringstream mdt;
   mdt << "# Torque generation (paper §4.2, Figs. 3–4)\n\n"
@@ -235,7 +235,7 @@ std::string SummaryMarkdown(const Settings& s, const std::vector<std::string>& h
 }
 
 // The figures (plots/torque_generation.py) of the cases that ran; a note if they are not drawn.
-void DrawFigures(const Settings& s, const std::vector<std::string>& ran, const StagedDirectory& out,
+void DrawFigures(const TorqueSettings& s, const std::vector<std::string>& ran, const StagedDirectory& out,
                  ExperimentReport* rep) {
   auto present = [&](const std::vector<std::string>& want) {
     std::vector<std::string> v;
@@ -252,7 +252,7 @@ void DrawFigures(const Settings& s, const std::vector<std::string>& ran, const S
 }  // namespace
 
 ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const ExperimentContext& ctx) {
-  const Settings s = Read(cfg, ctx);
+  const TorqueSettings s = ReadTorque(cfg, ctx);
   const int n = s.array.size();
   StagedDirectory out(ctx.out_dir, "torque_generation");
   const std::vector<CaseRun> runs = Compute(s, ctx);

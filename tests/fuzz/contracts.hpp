@@ -2,7 +2,7 @@
 // (*_fuzzer.cpp, which abort on a broken contract so libFuzzer saves the input) and by
 // tests/fuzz_regression_test.cpp (the normal suite, which replays the seed corpora and every saved
 // finding under tests/fuzz/regressions/<harness>/ without libFuzzer).
-// Each returns "" when the input was handled as the README promises, else what went wrong.
+// Each returns "" when the input was handled as docs/cli.md promises, else what went wrong.
 #pragma once
 
 #include <string>

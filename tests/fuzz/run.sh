@@ -6,7 +6,7 @@
 #
 # Usage: bash tests/fuzz/run.sh [BUILD_DIR]
 #   BUILD_DIR            build tree (default build-fuzz); configured here unless it already has
-#                        CMGLAB_BUILD_FUZZERS=ON (tests/run.sh passes its sanitizer tree build-asan)
+#                        CMGLAB_BUILD_FUZZERS=ON (tests/sanitize.sh passes its tree build-asan)
 #   CMGLAB_FUZZ_SECONDS  seconds per harness (default 60)
 #   CMGLAB_FUZZ_HARNESSES  which (default "toml cli merge_csv")
 # New inputs go to a temporary corpus (the committed seeds are not changed); a crashing input is

@@ -152,16 +152,16 @@ void ExpectFullSolved(ColdStartRun<N>&& run) {
   testing::Test::RecordProperty("largest_objective_gain_over_eq7", std::to_string(worst_gain));
 }
 
-using Param = std::tuple<std::string, IndexId, std::string>;
+using BackendParam = std::tuple<std::string, IndexId, std::string>;
 
-std::string ParamName(const testing::TestParamInfo<Param>& info) {
+std::string ParamName(const testing::TestParamInfo<BackendParam>& info) {
   return std::get<0>(info.param) + "_" + ToString(std::get<1>(info.param)) + "_" +
          std::get<2>(info.param);
 }
 
 // The third parameter: array and code path — the paper's pyramid on the fixed-size (N = 4) and
 // the dynamic path, and the 6-CMG pyramid (dynamic, 3-dimensional null space).
-class BackendIndexTest : public testing::TestWithParam<Param> {
+class BackendIndexTest : public testing::TestWithParam<BackendParam> {
  protected:
   const std::string& backend() const { return std::get<0>(GetParam()); }
   IndexId index() const { return std::get<1>(GetParam()); }
