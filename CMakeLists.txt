@@ -18,7 +18,17 @@ option(CMGLAB_BUILD_FUZZERS "Build the libFuzzer harnesses of tests/fuzz (Clang;
 # Compile options of the test programs only (tests/, after the build type's flags, so "-O0;-g0"
 # wins over -O1 -g1). tests/sanitize.sh (the sanitizer pass) uses it: the libraries stay at -O1, while the
 # test files, mostly gtest and Eigen template instantiation, build ~3x faster at -O0.
-set(CMGLAB_TEST_COMPILE_OPTIONS "" CACHE STRING "Compile options added to the test programs only")
+# In Release the test programs build at -O1 (-O3 is for the libraries and the benchmarks): GCC
+# spends most of a test unit in template instantiation and the optimiser, and the tests spend
+# their time in the libraries; at -O1 the test units took ~40 % less CPU
+# (docs/performance.md#build-time).
+if(CMAKE_BUILD_TYPE STREQUAL "Release")
+  set(cmglab_default_test_options "-O1")
+else()
+  set(cmglab_default_test_options "")
+endif()
+set(CMGLAB_TEST_COMPILE_OPTIONS "${cmglab_default_test_options}" CACHE STRING
+    "Compile options added to the test programs only")
 set(CMGLAB_HOT_TEST_COMPILE_OPTIONS "" CACHE STRING
     "Compile options added after those to the test programs marked HOT in tests/CMakeLists.txt")
 option(CMGLAB_BUILD_PYTHON "Build the Python module cmglab (python/; skipped if pybind11 is missing)" ON)
@@ -38,6 +48,12 @@ if(CMGLAB_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 add_compile_options(-Wall -Wextra)
+# GCC 12's -Wrestrict reports a memcpy overlap inside libstdc++'s operator+(const char*, string&&)
+# wherever that is inlined (GCC bug 105329, fixed in GCC 13): a false positive whose sites move
+# with every inlining decision, so it is switched off for GCC 12 only.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
 option(CMGLAB_WERROR "Treat compiler warnings as errors (tests/run.sh with CMGLAB_WERROR=1, .ci/run)" OFF)
 if(CMGLAB_WERROR)
   add_compile_options(-Werror)

@@ -5,6 +5,8 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash tests/install-deps.sh
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release
+gen=()
+[ -f build/CMakeCache.txt ] || gen=(-G Ninja)  # a new folder: Ninja (tests/run.sh)
+cmake -S . -B build "${gen[@]}" -DCMAKE_BUILD_TYPE=Release
 cmake --build build -j2 --target cmglab
 ./build/cmglab reproduce --out results "$@"

@@ -28,7 +28,8 @@ function(cmglab_add_test_program name)
   # One unity batch per program: the programs themselves are the units the two cores share.
   set_target_properties(${name} PROPERTIES UNITY_BUILD_BATCH_SIZE 0)
   target_link_libraries(${name} PRIVATE cmglab::core GTest::gtest_main ${ARG_LIBS})
-  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR})
+  target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/tests
+                                             ${PROJECT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE CMGLAB_TEST_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   # Listing the tests runs the executable at build time; allow for slow sanitizer builds.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120)

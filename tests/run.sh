@@ -15,7 +15,11 @@ bash tests/install-deps.sh
 step "packages"
 werror=OFF
 [ "${CMGLAB_WERROR:-0}" = "1" ] && werror=ON
-cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DCMGLAB_WERROR=$werror
+# Ninja for a new build folder (it schedules the units of every target on both cores at once); an
+# existing folder keeps its generator.
+gen=()
+[ -f build/CMakeCache.txt ] || gen=(-G Ninja)
+cmake -S . -B build "${gen[@]}" -DCMAKE_BUILD_TYPE=Release -DCMGLAB_WERROR=$werror
 cmake --build build -j2
 step "Release build"
 ctest --test-dir build --output-on-failure -j2

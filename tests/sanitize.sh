@@ -33,7 +33,9 @@ bash tests/install-deps.sh
 werror=OFF
 [ "${CMGLAB_WERROR:-0}" = "1" ] && werror=ON
 SANITIZER_SKIP='^(TorqueGenerationClaims|Reproducibility|MonteCarloSweep|MonteCarloMergeErrors|MonteCarloRepositoryFile|ReproduceProcesses|SpacecraftClaims|SpacecraftClaimsFixedPoint|SpacecraftConservation|ServoLoop|SampledServo|EnvelopeTable)\.'
-cmake -S . -B build-asan -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+gen=()
+[ -f build-asan/CMakeCache.txt ] || gen=(-G Ninja)  # a new folder: Ninja (tests/run.sh)
+cmake -S . -B build-asan "${gen[@]}" -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo \
   -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMGLAB_SANITIZE=ON -DCMGLAB_BUILD_FUZZERS=ON \
   "-DCMGLAB_TEST_COMPILE_OPTIONS=-O0;-g0" -DCMGLAB_HOT_TEST_COMPILE_OPTIONS=-O1 \
   -DCMGLAB_BUILD_BENCHMARKS=OFF -DCMGLAB_BUILD_PYTHON=OFF -DCMGLAB_WERROR=$werror

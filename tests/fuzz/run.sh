@@ -21,7 +21,9 @@ harnesses=${CMGLAB_FUZZ_HARNESSES:-toml cli merge_csv}
 cxx=${CMGLAB_FUZZ_CXX:-clang++-14}
 
 if ! grep -qs '^CMGLAB_BUILD_FUZZERS:BOOL=ON' "$build/CMakeCache.txt"; then
-  cmake -S . -B "$build" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  gen=()
+  [ -f "$build/CMakeCache.txt" ] || gen=(-G Ninja)  # a new folder: Ninja (tests/run.sh)
+  cmake -S . -B "$build" "${gen[@]}" -DCMAKE_CXX_COMPILER="$cxx" -DCMAKE_BUILD_TYPE=RelWithDebInfo \
     -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1" -DCMGLAB_BUILD_FUZZERS=ON -DCMGLAB_SANITIZE=ON \
     -DCMGLAB_BUILD_TESTS=OFF -DCMGLAB_BUILD_BENCHMARKS=OFF -DCMGLAB_BUILD_PYTHON=OFF
 fi

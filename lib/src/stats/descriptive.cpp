@@ -13,7 +13,6 @@
 namespace cmglab::stats {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The pairs (x_i, y_i) with neither member NaN, in order.
 void PairsWithoutNaN(const std::vector<double>& x, const std::vector<double>& y,

@@ -15,7 +15,6 @@
 namespace cmglab::stats {
 
 namespace {
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Type-7 median of a non-empty NaN-free buffer (reorders it); the same arithmetic as Quantile.
 double MedianInPlace(std::vector<double>* x) {

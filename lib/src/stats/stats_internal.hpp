@@ -1,7 +1,12 @@
 // Helpers shared by descriptive.cpp and paired.cpp (not installed).
 #pragma once
 
+#include <limits>
 #include <vector>
+
+namespace cmglab::stats {
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+}  // namespace cmglab::stats
 
 namespace cmglab::stats::internal {
 
