@@ -44,7 +44,7 @@ awk -v s="$start" -v e="$end" -v l="$load" -v j="$jobs" -v t="$target" -F'\t' \
   echo
   echo "| target | units | CPU s |"
   echo "| --- | ---: | ---: |"
-  awk -F'\t' '{ t = $4; sub(/.*CMakeFiles\//, "", t); sub(/\.dir\/.*/, "", t); c[t] += $2; n[t]++ }
+  awk -F'\t' '{ t = $4; if (t !~ /CMakeFiles\//) t = "(links)"; sub(/.*CMakeFiles\//, "", t); sub(/\.dir\/.*/, "", t); c[t] += $2; n[t]++ }
     END { for (t in c) printf "%s\t%d\t%.1f\n", t, n[t], c[t] }' "$out/tu.tsv" |
     sort -t$'\t' -k3,3 -rn | awk -F'\t' '{ printf "| `%s` | %d | %.1f |\n", $1, $2, $3 }'
 } > "$out/table.md"

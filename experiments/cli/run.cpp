@@ -80,6 +80,7 @@ class Progress {
                                " done, running: " + (running.empty() ? "-" : running) + ", " +
                                Clock(st.elapsed_s) + " elapsed";
     if (st.finished) {
+      last_plain_ = st.elapsed_s;
       Line("cmglab: " + st.finished->file.filename().string() +
            (st.finished->exit_status == 0 ? " done" : " failed") + " in " +
            Clock(st.finished->seconds) + (tty_ ? "" : "; " + status));
