@@ -25,7 +25,10 @@ struct Entry {
   const char* name;
   Factory<4> make4;
   Factory<kDynamic> make_dynamic;
-  // Ipopt 3.11 and its sequential MUMPS keep global state: one solve at a time per process.
+  // Ipopt 3.11 and its sequential MUMPS keep global state: one solve at a time per process. The
+  // adapter takes a process-wide lock around every Ipopt call (ipopt_backend.cpp), so concurrent
+  // use is safe; false still tells the experiments to schedule such cases apart
+  // (case_pool.hpp), since their solves would only wait on each other.
   bool thread_safe = true;
 };
 

@@ -1,7 +1,8 @@
 # GoogleTest suite: a few test programs, each holding the test files of one area and compiled as
 # one unity translation unit per program (CMGLAB_UNITY_BUILD, root CMakeLists.txt). The files of
 # a program share their parse of gtest and Eigen and, above all, their template instantiations:
-# compiled one by one, the 48 files took 610 CPU-s; grouped, see docs/performance.md#build-time.
+# compiled one by one as 48 programs, the test units took 628 CPU-s at -O3; as these nine unity
+# units at -O1, 259 CPU-s (docs/performance.md#build-time).
 # Every TEST is registered with CTest under its own name (gtest_discover_tests), as before.
 #
 # Adding a test file: append it to the program of its area below. A new area:

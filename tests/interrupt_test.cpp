@@ -1,7 +1,7 @@
-// Results survive interruption (docs/cli.md, "Interrupted runs"): `cmglab run` and `cmglab sweep` are
-// killed at random moments (seeded) with SIGINT, SIGTERM and SIGKILL while they replace a result;
-// after each kill the output folder must hold exactly the previous complete result or the new
-// one (same file list, same bytes), SIGINT/SIGTERM must exit 130/143 leaving no staging folder,
+// Results survive interruption (docs/cli.md, "Interrupted runs"): `cmglab run` and `cmglab sweep`
+// are killed at random moments (seeded) with SIGINT, SIGTERM and SIGKILL while they replace a
+// result; after each kill the output folder must hold exactly the previous complete result or the
+// new one (same file list, same bytes), SIGINT/SIGTERM must exit 130/143 leaving no staging folder,
 // and the leftovers of SIGKILLed runs must be gone after the next complete run.
 #include <gtest/gtest.h>
 #include <signal.h>

@@ -5,9 +5,11 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
+#include "cmglab/solvers/registry.hpp"
 #include "experiment_util.hpp"
 
 namespace cmglab::test {
@@ -134,6 +136,25 @@ TEST_F(MonteCarloSweep, IdenticalFilesForOneTwoAndThreeThreads) {
   const fs::path three = Sweep("t3", Threads(3)) / "monte_carlo";
   ExpectSameResults(one, two, "1 vs 2 threads");
   ExpectSameResults(one, three, "1 vs 3 threads");
+}
+
+// Ipopt keeps process-wide state (MUMPS); its calls take one lock (solvers/ipopt). Without it this
+// sweep died on two threads ("Attempt to DEALLOCATE unallocated 'load_flops'", issue 25).
+TEST_F(MonteCarloSweep, IpoptCaseGivesTheSameFilesOnOneAndTwoThreads) {
+  solvers::RegisterAll();
+  const std::vector<std::string> backends = SteeringBackendNames();
+  if (std::find(backends.begin(), backends.end(), "ipopt") == backends.end())
+    GTEST_SKIP() << "Ipopt not compiled in";
+  std::string text = kSmall;
+  const std::string cases = R"(cases = ["pinv", "lee-V3-th0.1", "sr", "lg"])";
+  text.replace(text.find(cases), cases.size(),
+               R"(cases = ["lee-V3-ipopt", "pinv", "lee-V2-ipopt"])");
+  text.replace(text.find("runs = 10"), 9, "runs = 6");
+  WriteFile(file_, text);
+  const fs::path one = Sweep("ipopt1", Threads(1)) / "monte_carlo";
+  const fs::path two = Sweep("ipopt2", Threads(2)) / "monte_carlo";
+  ExpectSameResults(one, two, "Ipopt cases, 1 vs 2 threads");
+  EXPECT_EQ(ReadCsv(two / "runs.csv").rows.size(), 18u) << "6 runs × 3 cases";
 }
 
 TEST_F(MonteCarloSweep, RegistryRunWritesTheSameFiles) {

@@ -2,8 +2,8 @@
 // non-finite rate"): every index of the registry (both Hessian modes, limiter off and on) and every
 // law of the registry, at 10⁵ states of the paper's pyramid (fixed-size path) — half uniformly
 // random, half constructed singular or near-singular — and at fewer states of pyramid6 and roof4
-// (dynamic-size path). +∞ is accepted only where docs/steering.md documents it: the value of V1–V3 and
-// the condition number at an exact singularity (the `singular` flag set).
+// (dynamic-size path). +∞ is accepted only where docs/steering.md documents it: the value of V1–V3
+// and the condition number at an exact singularity (the `singular` flag set).
 //
 // Singular states: for a unit u, f_i(γ)ᵀu = 0 for every CMG makes u orthogonal to the range of F,
 // so σ3 = 0. With f_i(γ) = cos γ f0_i − sin γ h0_i (eq. 3),
@@ -238,10 +238,9 @@ void CheckLaws(const ArrayModel<N>& m, const std::vector<State<N>>& states, Coun
                                    std::to_string(o.b_eigenvalue_floor) + " on " + m.name,
                                st.gamma)
                       << ", u = [" << st.u.transpose() << "], t = " << st.t << ": rates ["
-                      << r.rates.transpose() << "], torque [" << r.torque.transpose()
-                      << "], index " << r.index_value << ", kappa " << r.condition_number
-                      << ", eps " << r.diagnostics.epsilon << ", lambda "
-                      << r.diagnostics.sr_lambda;
+                      << r.rates.transpose() << "], torque [" << r.torque.transpose() << "], index "
+                      << r.index_value << ", kappa " << r.condition_number << ", eps "
+                      << r.diagnostics.epsilon << ", lambda " << r.diagnostics.sr_lambda;
         return;
       }
     }

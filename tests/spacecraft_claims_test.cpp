@@ -62,7 +62,6 @@ struct Output {
   }
 };
 
-
 class SpacecraftClaims : public ::testing::Test {
  protected:
   static void SetUpTestSuite() { out_ = new Output("default", SpacecraftControlToml()); }
@@ -193,8 +192,8 @@ TEST_F(SpacecraftClaims, TrackingIsLawIndependentWhileTorqueIsMet) {
 
 // Claim 3 with τ_i resolved by fixed-point iteration (3 law evaluations per stage): holds.
 TEST(SpacecraftClaimsFixedPoint, TrackingIsLawIndependentWhileTorqueIsMet) {
-  const Output out("fixed-point",
-                   ReplaceInToml(SpacecraftControlToml(), "tau_i = \"previous\"", "tau_i = \"fixed_point\""));
+  const Output out("fixed-point", ReplaceInToml(SpacecraftControlToml(), "tau_i = \"previous\"",
+                                                "tau_i = \"fixed_point\""));
   double worst = 0;
   int exact = 0;
   for (const auto& r : out.summary.rows) {

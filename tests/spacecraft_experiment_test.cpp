@@ -9,7 +9,6 @@
 namespace cmglab::test {
 namespace {
 
-
 // Runs TOML text in a fresh folder (quick, no plots); returns the folder.
 std::filesystem::path RunToml(const TempDir& dir, const std::string& text, bool quick = true) {
   const auto file = dir.path() / "sc.toml";
@@ -96,7 +95,8 @@ TEST(SpacecraftExperiment, QuickRunWritesTheFilesAndColumns) {
 
 TEST(SpacecraftExperiment, ResultsAreBitReproducible) {
   TempDir a("sc-repro-a"), b("sc-repro-b");
-  const auto out_a = RunToml(a, SpacecraftControlToml()), out_b = RunToml(b, SpacecraftControlToml());
+  const auto out_a = RunToml(a, SpacecraftControlToml()),
+             out_b = RunToml(b, SpacecraftControlToml());
   std::set<std::string> names;
   for (const auto& e : std::filesystem::directory_iterator(out_a))
     names.insert(e.path().filename().string());
@@ -107,7 +107,8 @@ TEST(SpacecraftExperiment, ResultsAreBitReproducible) {
 
 TEST(SpacecraftExperiment, ExternalTorqueAndConsistentModelRun) {
   TempDir dir("sc-torque");
-  std::string t = ReplaceInToml(SpacecraftControlToml(), "amplitude = [0, 0, 0]", "amplitude = [0.5, 0, 0]");
+  std::string t =
+      ReplaceInToml(SpacecraftControlToml(), "amplitude = [0, 0, 0]", "amplitude = [0.5, 0, 0]");
   t = ReplaceInToml(t, "frequency = [0, 0, 0]", "frequency = [0.05, 0, 0]");
   t = ReplaceInToml(t, "inertia_model = \"paper\"", "inertia_model = \"consistent\"");
   t = ReplaceInToml(t, "enabled = true", "enabled = false");

@@ -132,9 +132,9 @@ Action AddReproduce(CLI::App& app) {
                   (a->jobs > 0 ? std::to_string(a->jobs) : std::string("all")) + " at a time");
     // Each experiment is `cmglab run FILE` in a child process: concurrent, and bit for bit what a
     // serial run writes. The benchmark pass runs afterwards, alone, so its timings are undisturbed.
-    const auto results = RunExperimentProcesses(
-        std::filesystem::read_symlink("/proc/self/exe"), files, ctx, a->jobs,
-        [&progress](const ProcessesStatus& st) { progress.Processes(st); });
+    const auto results =
+        RunExperimentProcesses(std::filesystem::read_symlink("/proc/self/exe"), files, ctx, a->jobs,
+                               [&progress](const ProcessesStatus& st) { progress.Processes(st); });
     for (const ExperimentProcess& r : results) {
       std::istringstream log(r.log);
       for (std::string line; std::getline(log, line);) progress.Line(line);

@@ -113,7 +113,8 @@ std::vector<std::string> SummaryCells(const SurfacesSettings& s, const Array& a,
           std::to_string(c.by_type[static_cast<int>(SingularityType::kDegenerate)])};
 }
 
-std::string SummaryMarkdown(const SurfacesSettings& s, const std::vector<std::vector<std::string>>& md) {
+std::string SummaryMarkdown(const SurfacesSettings& s,
+                            const std::vector<std::vector<std::string>>& md) {
   std::ostringstream m;
   m << "# Singular surfaces\n\n"
     << s.directions << " singular directions u (Fibonacci lattice) x every sign pattern with "

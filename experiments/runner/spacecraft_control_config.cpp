@@ -1,5 +1,5 @@
-// The TOML of experiment "spacecraft_control" (docs/experiments.md, spacecraft_control.toml keys): every key
-// read and checked here, the rest of the experiment sees only Settings.
+// The TOML of experiment "spacecraft_control" (docs/experiments.md, spacecraft_control.toml keys):
+// every key read and checked here, the rest of the experiment sees only Settings.
 #include <algorithm>
 #include <cctype>
 #include <numbers>

@@ -235,8 +235,8 @@ std::string SummaryMarkdown(const TorqueSettings& s, const std::vector<std::stri
 }
 
 // The figures (plots/torque_generation.py) of the cases that ran; a note if they are not drawn.
-void DrawFigures(const TorqueSettings& s, const std::vector<std::string>& ran, const StagedDirectory& out,
-                 ExperimentReport* rep) {
+void DrawFigures(const TorqueSettings& s, const std::vector<std::string>& ran,
+                 const StagedDirectory& out, ExperimentReport* rep) {
   auto present = [&](const std::vector<std::string>& want) {
     std::vector<std::string> v;
     for (const auto& w : want)

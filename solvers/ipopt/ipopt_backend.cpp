@@ -6,6 +6,7 @@
 #include <coin/IpSolveStatistics.hpp>
 #include <coin/IpTNLP.hpp>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -132,13 +133,23 @@ Termination FromIpopt(Ipopt::ApplicationReturnStatus status) {
   }
 }
 
+// Ipopt 3.11 with Debian's sequential MUMPS keeps process-wide state (MUMPS' Fortran module
+// variables): two set-ups, solves or tear-downs at once corrupt it (a Monte Carlo sweep with an
+// Ipopt case on two threads died in MUMPS with "Attempt to DEALLOCATE unallocated 'load_flops'").
+// Every call into Ipopt holds this lock, so Ipopt laws may be used from any number of threads;
+// their solves then run one at a time. A namespace-scope std::mutex is constant-initialised: no
+// guard variable that a thread could wait on.
+std::mutex g_ipopt_mutex;
+
 template <int N>
 class IpoptBackend final : public SolverBackend<N> {
  public:
-  explicit IpoptBackend(const SolverOptions& o) : app_(IpoptApplicationFactory()) {
+  explicit IpoptBackend(const SolverOptions& o) {
     std::string error;
     if (!o.IsValid(&error)) throw std::invalid_argument("ipopt back-end: " + error);
     RequireKnownBackendOptions(o, "ipopt", {});
+    std::lock_guard<std::mutex> lock(g_ipopt_mutex);
+    app_ = IpoptApplicationFactory();
     auto opt = app_->Options();
     bool ok =
         opt->SetIntegerValue("print_level", 0) && opt->SetStringValue("sb", "yes") &&
@@ -161,10 +172,19 @@ class IpoptBackend final : public SolverBackend<N> {
     tnlp_ = nlp_;
   }
 
+  ~IpoptBackend() override {
+    std::lock_guard<std::mutex> lock(g_ipopt_mutex);  // MUMPS' tear-down touches its globals
+    tnlp_ = nullptr;
+    app_ = nullptr;
+  }
+  IpoptBackend(const IpoptBackend&) = delete;
+  IpoptBackend& operator=(const IpoptBackend&) = delete;
+
   const char* name() const override { return "ipopt"; }
 
   SolverSummary Solve(const SteeringProblem<N>& problem, const VecN<N>& warm_start,
                       VecN<N>* rates) override {
+    std::lock_guard<std::mutex> lock(g_ipopt_mutex);
     nlp_->Begin(&problem, &warm_start);
     // The structure (n, 3 constraints, dense Jacobian and Hessian) is the same every step:
     // ReOptimizeTNLP keeps Ipopt's algorithm objects and linear solver instead of rebuilding them.
