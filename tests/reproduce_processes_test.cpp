@@ -1,9 +1,10 @@
 // `cmglab reproduce` runs experiments concurrently, each in its own `cmglab run` process
 // (experiments/runner/reproduce.hpp). Its results must be bit for bit those of a serial run — the
 // wall-clock timing columns aside — including a torque-generation file with Ipopt, Ceres and NLopt
-// cases (Ipopt is not thread-safe: it stays in one process).
+// cases (Ipopt is not thread-safe: it stays in one process), and the progress reports.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -102,7 +103,27 @@ TEST(ReproduceProcesses, AFailingExperimentIsReportedAndTheOthersStillRun) {
   std::ofstream(f.tomls[1]) << "experiment = \"monte_carlo\"\ncases = [\"pinv\"]\nunknown_key = "
                                "1\n[monte_carlo]\nruns = 2\n";
   cmglab::ExperimentContext ctx{f.root / "out", true, false, nullptr};
-  const auto r = cmglab::RunExperimentProcesses(CMGLAB_BINARY, f.tomls, ctx, 2);
+  // The progress observer (what `cmglab reproduce` prints): one report per exit, in order of
+  // exit, with the count done, the ones still running and the exit status of the one that ended.
+  std::vector<size_t> done;
+  std::vector<int> statuses;
+  std::vector<size_t> running_after;
+  const auto r = cmglab::RunExperimentProcesses(
+      CMGLAB_BINARY, f.tomls, ctx, 2, [&](const cmglab::ProcessesStatus& st) {
+        EXPECT_EQ(st.total, 3u);
+        EXPECT_LE(st.running.size(), 2u) << "at most JOBS at once";
+        if (!st.finished) return;
+        done.push_back(st.done);
+        statuses.push_back(st.finished->exit_status);
+        running_after.push_back(st.running.size());
+        EXPECT_GE(st.finished->seconds, 0.0);
+        EXPECT_GE(st.elapsed_s, st.finished->seconds);
+      });
+  EXPECT_EQ(done, (std::vector<size_t>{1, 2, 3}));
+  std::sort(statuses.begin(), statuses.end());
+  EXPECT_EQ(statuses, (std::vector<int>{0, 0, 2}));
+  ASSERT_EQ(running_after.size(), 3u);
+  EXPECT_EQ(running_after.back(), 0u);
   EXPECT_EQ(r[0].exit_status, 0) << r[0].log;
   EXPECT_EQ(r[1].exit_status, 2) << r[1].log;
   EXPECT_NE(r[1].log.find("cmglab: error: " + f.tomls[1].string()), std::string::npos) << r[1].log;
