@@ -4,6 +4,13 @@
 #   P/include/cmglab/**                    core headers (lib/include) and cmglab/solvers/*.hpp
 #   P/lib/libcmglab_core.a, libcmglab_solvers.a, libcmglab_solver_<backend>.a
 #   P/bin/cmglab                           the program (statically linked to the libraries)
+#   P/share/cmglab/experiments/*.toml, plots/*.py, slurm/*.sbatch
+#                                          what `cmglab reproduce`, the figures and slurm-submit
+#                                          read; P/share/cmglab/lib/src/indices/*.cpp the index
+#                                          sources that EVALUATION.md's LOC column counts. The
+#                                          program finds them as <bin>/../share/cmglab, so a copied
+#                                          prefix works; CMGLAB_DATA_DIR points elsewhere
+#                                          (experiments/runner/output.hpp, DataDir).
 #   P/lib/cmake/cmglab/cmglabConfig.cmake, cmglabConfigVersion.cmake, cmglabTargets*.cmake
 # Exported targets (namespace cmglab::, the same names exist as aliases in the build tree):
 #   cmglab::core            cluster model, indices, steering laws, simulations (Eigen3)
@@ -36,6 +43,13 @@ install(TARGETS ${cmglab_install_targets} EXPORT cmglabTargets
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR} COMPONENT cmglab_dev
         INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(TARGETS cmglab RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR} COMPONENT cmglab_program)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/experiments/
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/cmglab/experiments COMPONENT cmglab_program
+        FILES_MATCHING PATTERN "*.toml" PATTERN "*.py" PATTERN "*.sbatch"
+        PATTERN "cli" EXCLUDE PATTERN "runner" EXCLUDE)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/lib/src/indices/
+        DESTINATION ${CMAKE_INSTALL_DATADIR}/cmglab/lib/src/indices COMPONENT cmglab_program
+        FILES_MATCHING PATTERN "*.cpp")
 install(EXPORT cmglabTargets NAMESPACE cmglab:: DESTINATION ${CMGLAB_INSTALL_CMAKEDIR}
         COMPONENT cmglab_dev)
 

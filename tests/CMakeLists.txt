@@ -48,7 +48,7 @@ cmglab_add_test_program(index_tests HOT SOURCES
 # runtime), the statistics module.
 cmglab_add_test_program(model_steering_tests SOURCES
   array_test.cpp steering_laws_test.cpp small_cholesky_test.cpp symmetric_eigen3_test.cpp
-  sincos4_test.cpp half_plane_angle_test.cpp stats_test.cpp
+  sincos4_test.cpp half_plane_angle_test.cpp stats_test.cpp escape_laws_test.cpp
   LIBS quadmath)
 
 # Singularity analysis (lib/src/singularity): classification, closed forms, singular surfaces,
@@ -138,3 +138,11 @@ add_test(NAME package_consumer
                  -DCXX=${CMAKE_CXX_COMPILER} -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer_test.cmake)
 set_tests_properties(package_consumer PROPERTIES LABELS package TIMEOUT 600)
 
+
+# The installed program without the source tree (tests/installed_program_test.sh): a copied
+# install prefix, the source and build trees hidden in a private mount namespace, runs and
+# reproduces from share/cmglab; CMGLAB_DATA_DIR errors. Needs the cmglab program (and root).
+add_test(NAME installed_program
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/installed_program_test.sh ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(installed_program PROPERTIES LABELS package TIMEOUT 900 SKIP_RETURN_CODE 77)

@@ -73,6 +73,7 @@ TEST_P(RegisteredLawTest, MeetsTorqueAtNonsingularStates) {
     for (const auto& [id, mode] : LawIndexVariants(GetParam())) {
       LawOptions o = Options(id, mode);
       o.lambda0 = 0.0;  // the robust inverses' damping off: exact tracking is then the promise
+      o.parameters["dsea.sigma_min"] = 0.0;  // dsea's own damping alpha (its declared parameter)
       const auto law = MakeSteeringLaw<kDynamic>(o);
       int checked = 0;
       while (checked < 10) {

@@ -15,6 +15,8 @@
 
 #include "case_name.hpp"
 #include "cmglab/indices/limiter.hpp"
+#include "config.hpp"
+#include "experiment.hpp"
 #include "index_derivative_suite.hpp"
 #include "law_check_suite.hpp"
 #include "test_util.hpp"
@@ -48,9 +50,10 @@ void EvalTestIndex(IndexWorkspace<N>& ws, Order order, const IndexOptions& optio
   ApplyLimiter<N>(out->epsilon, &out->gradient, order == Order::kHessian ? &out->hessian : nullptr);
 }
 
-// "testnull": γ̇ = F⁺u + k(I − F⁺F) e_1 with k = LawOptions::lg_gain (a fixed null-motion
-// direction). At a singular F F ᵀ it returns NaN rates: the base class falls back to the SVD
-// pseudo-inverse and counts it.
+// "testnull": γ̇ = F⁺u + k(I − F⁺F) e_1 with k its own declared parameter "gain" (a fixed
+// null-motion direction): the law and its parameter live here and in one registration. At a
+// singular F F ᵀ it returns NaN rates: the base class falls back to the SVD pseudo-inverse and
+// counts it.
 template <int N>
 class TestNullLaw final : public SteeringLaw<N> {
  public:
@@ -67,7 +70,7 @@ class TestNullLaw final : public SteeringLaw<N> {
       out->rates.setConstant(n, std::numeric_limits<double>::quiet_NaN());
       return false;
     }
-    const double gain = this->options().lg_gain;
+    const double gain = LawParameterValue(this->options(), "gain");
     // F⁺u + k(e − F⁺F e) = Fᵀ A⁻¹ (u − k F e) + k e
     out->rates.noalias() = k.F.transpose() * ldlt.solve(u - gain * (k.F * e));
     out->rates += gain * e;
@@ -87,9 +90,12 @@ struct Registrar {
     d.eval_dynamic = &EvalTestIndex<kDynamic>;
     vt = RegisterIndex(d);
     RegisterSteeringLaw(
-        {"testnull", "pseudo-inverse with a fixed null motion (test-only)", false,
+        {"testnull",
+         "pseudo-inverse with a fixed null motion (test-only)",
+         false,
          [](const LawOptions& o) { return std::make_unique<TestNullLaw<4>>(o); },
-         [](const LawOptions& o) { return std::make_unique<TestNullLaw<kDynamic>>(o); }});
+         [](const LawOptions& o) { return std::make_unique<TestNullLaw<kDynamic>>(o); },
+         {{"gain", 1.0, -10.0, 10.0, "rad/s", "null-motion gain k along e_1 (test-only)"}}});
   }
 };
 const Registrar registrar;
@@ -172,6 +178,55 @@ TEST(RegistryExtension, CaseNamesParse) {
   EXPECT_FALSE(r.diagnostics.fallback);
 }
 
+// A law's own parameter, declared once in its registration: its default, the [law.<law>] TOML key
+// (range-checked, unknown keys refused), validation by MakeSteeringLaw, and the value reaching
+// the law.
+TEST(RegistryExtension, TestLawsOwnParameterComesFromItsDeclaration) {
+  const ArrayModel<4> model(MakePyramid(4, kPaperSkew));
+  const Eigen::Vector4d gamma(0.1, 0.2, -0.3, 0.4);
+  auto rates = [&](const LawOptions& o) {
+    SteerWorkspace<4> ws;
+    SteerResult<4> r;
+    MakeSteeringLaw<4>(o)->Compute(model, gamma, Eigen::Vector3d(0.1, 0, 0), 0, &ws, &r);
+    return Eigen::Vector4d(r.rates);
+  };
+  LawOptions o;
+  o.law = "testnull";
+  EXPECT_EQ(LawParameterValue(o, "gain"), 1.0) << "the declared default";
+  const Eigen::Vector4d k1 = rates(o);
+  o.parameters["testnull.gain"] = 0.0;
+  const Eigen::Vector4d k0 = rates(o);
+  o.parameters["testnull.gain"] = 2.0;
+  const Eigen::Vector4d k2 = rates(o);
+  // γ̇ is affine in k: γ̇(2) − γ̇(1) = γ̇(1) − γ̇(0) = the null-space part, which is not zero.
+  EXPECT_GT((k1 - k0).norm(), 1e-3);
+  EXPECT_LT((k2 - 2 * k1 + k0).norm(), 1e-12);
+
+  o.parameters["testnull.gain"] = 11.0;
+  EXPECT_THROW(MakeSteeringLaw<4>(o), std::invalid_argument) << "outside the declared [-10, 10]";
+  o.parameters = {{"testnull.gian", 1.0}};
+  try {
+    MakeSteeringLaw<4>(o);
+    ADD_FAILURE() << "an undeclared parameter was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("no parameter 'gian' (its parameters: gain)"),
+              std::string::npos)
+        << e.what();
+  }
+  o.parameters = {{"dsea.d0", -1.0}};  // another law's key: carried, not this law's business
+  EXPECT_NO_THROW(MakeSteeringLaw<4>(o));
+
+  const Config cfg = Config::Parse("[law]\nrho = 1\n[law.testnull]\ngain = 2.5\n", "t.toml");
+  const LawOptions read = ReadLawDefaults(cfg.Root().Table("law"));
+  EXPECT_EQ(read.parameters.at("testnull.gain"), 2.5);
+  EXPECT_THROW(
+      ReadLawDefaults(Config::Parse("[law.testnull]\ngain = 20\n", "t.toml").Root().Table("law")),
+      ConfigError);
+  const Config unknown = Config::Parse("[law.testnull]\ngian = 2\n", "t.toml");
+  ReadLawDefaults(unknown.Root().Table("law"));
+  EXPECT_THROW(unknown.Finish(), ConfigError) << "an undeclared key is an unknown key";
+}
+
 TEST(RegistryExtension, RejectsBadRegistrations) {
   IndexDefinition d;
   d.name = "V3";  // taken
@@ -185,7 +240,7 @@ TEST(RegistryExtension, RejectsBadRegistrations) {
   d.name = "VZ";
   d.eval_dynamic = nullptr;
   EXPECT_THROW(RegisterIndex(d), std::invalid_argument);
-  SteeringLawDefinition law{"lee", "", false, nullptr, nullptr};
+  SteeringLawDefinition law{"lee", "", false, nullptr, nullptr, {}};
   EXPECT_THROW(RegisterSteeringLaw(law), std::invalid_argument);
 }
 

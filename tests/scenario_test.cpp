@@ -7,6 +7,8 @@
 
 #include <Eigen/SVD>
 #include <cmath>
+#include <thread>
+#include <vector>
 
 #include "cmglab/sim/scenario_score.hpp"
 
@@ -267,6 +269,39 @@ TEST(Scenario, IntegratorNamesRoundTrip) {
   for (Integrator i : {Integrator::kExplicitEuler, Integrator::kRK4})
     EXPECT_EQ(IntegratorFromString(ToString(i)), i);
   EXPECT_THROW(IntegratorFromString("rk45"), std::invalid_argument);
+}
+
+// Scenarios run concurrently (a script's thread pool, the Monte Carlo workers) give the serial
+// runs' bits: the analytic laws keep no state outside their per-run workspace. Fixed-size and
+// dynamic-size paths, the rate-loop plant, and one caller-made law shared by every thread.
+TEST(Scenario, ConcurrentRunsGiveTheSerialRunsBits) {
+  std::vector<Scenario> jobs;
+  for (const char* law : {"pinv", "lee", "gsr", "sda", "lg"})
+    for (const Array& a : {MakePyramid(4, kDefaultSkew), MakePyramid(6, kDefaultSkew)})
+      jobs.push_back(ShortTorque(a, law));
+  Scenario loop = PaperRateLoopScenario();
+  loop.duration = 2.0;
+  jobs.push_back(loop);
+  const Scenario shared = ShortTorque(MakePyramid(4, kDefaultSkew), "lee");
+  const auto law = MakeSteeringLaw<4>(shared.law);
+  std::vector<ScenarioResult> serial;
+  for (const auto& s : jobs) serial.push_back(RunScenario(s));
+  const ScenarioResult shared_serial = RunScenario<4>(shared, *law);
+
+  std::vector<ScenarioResult> parallel(jobs.size()), shared_parallel(4);
+  std::vector<std::thread> threads;
+  for (size_t j = 0; j < jobs.size(); ++j)
+    threads.emplace_back([&, j] { parallel[j] = RunScenario(jobs[j]); });
+  for (auto& r : shared_parallel) threads.emplace_back([&] { r = RunScenario<4>(shared, *law); });
+  for (auto& t : threads) t.join();
+  for (size_t j = 0; j < jobs.size(); ++j) {
+    SCOPED_TRACE(jobs[j].law.law + " on " + std::to_string(jobs[j].array.size()) + " CMGs, " +
+                 parallel[j].plant);
+    EXPECT_EQ(parallel[j].series.gamma, serial[j].series.gamma);
+    EXPECT_EQ(parallel[j].series.torque_error, serial[j].series.torque_error);
+    EXPECT_EQ(parallel[j].summary.max_torque_error, serial[j].summary.max_torque_error);
+  }
+  for (const auto& r : shared_parallel) EXPECT_EQ(r.series.gamma, shared_serial.series.gamma);
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // and columns it writes, --quick, and bit-reproducibility.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "experiment_util.hpp"
@@ -119,6 +120,65 @@ TEST(SpacecraftExperiment, ExternalTorqueAndConsistentModelRun) {
   EXPECT_EQ(r.at("omega_deviation_ideal"), "nan") << "no closed form with an external torque";
   EXPECT_EQ(r.at("inertia_model"), "consistent");
   EXPECT_EQ(s.Find("case", "lee-V2").at("rho"), "1") << "without the sweep, [law] rho";
+}
+
+// The finding of a new user: a servo run with a continuous controller whose error control fails
+// (unresolved_substeps > 0) printed nothing but the count. Now each such run is a warning in the
+// report (the CLI prints it on stderr) and in summary.md, naming the case, the initial condition,
+// the count and the setting that avoids it; the servo's default sampling is the held one, which
+// conserves and warns of nothing.
+std::string ServoToml(const std::string& sampling_line) {
+  std::string t = ReplaceInToml(
+      SpacecraftControlToml(), "inertia_model = \"paper\"",
+      "inertia_model = \"consistent\"\ngimbal_servo = \"first_order\"" + sampling_line);
+  t = ReplaceInToml(t, "enabled = true", "enabled = false");
+  // The paper's four cases (the others slide longer at I2's singular passes: 20 s of test time).
+  for (const char* row : {"\"lee-V4\", \"lee-V5\", \"lee-V6\", \"lee-V7\",",
+                          "\"sr\", \"gsr\", \"sda\", \"lg\",", "\"pinv-rl0.5\", \"lee-V1-rl0.5\","})
+    t = ReplaceInToml(t, row, "");
+  return t;
+}
+
+TEST(SpacecraftExperiment, ServoRunWhoseErrorControlFailsWarns) {
+  TempDir dir("sc-servo-warn");
+  const auto file = dir.path() / "sc.toml";
+  WriteFile(file, ServoToml("\ncontrol_sampling = \"continuous\""));
+  const ExperimentReport rep = RunExperimentFile(file.string(), Quiet(dir.path() / "out", true));
+  const auto out = dir.path() / "out" / "spacecraft_control";
+  const Csv csv = ReadCsv(out / "summary.csv");
+  const std::string md = ReadFile(out / "summary.md");
+  int unresolved_runs = 0;
+  for (const auto& row : csv.rows) {
+    const std::string n = row.at("unresolved_substeps");
+    const std::string named = "case " + row.at("case") + " from " + row.at("initial") + ": " + n;
+    const bool warned = std::any_of(rep.warnings.begin(), rep.warnings.end(),
+                                    [&](auto& w) { return w.rfind(named + " of ", 0) == 0; });
+    EXPECT_EQ(warned, n != "0") << named;
+    EXPECT_EQ(md.find("- " + named + " of ") != std::string::npos, n != "0") << named;
+    unresolved_runs += n != "0";
+  }
+  ASSERT_GT(unresolved_runs, 0) << "this setting is the finding: lee-V1 from I2 slides";
+  EXPECT_EQ(static_cast<int>(rep.warnings.size()), unresolved_runs);
+  EXPECT_NE(md.find("## Warnings"), std::string::npos);
+  for (const auto& w : rep.warnings)
+    EXPECT_NE(w.find("control_sampling = \"zero_order_hold\""), std::string::npos) << w;
+}
+
+TEST(SpacecraftExperiment, ServoDefaultsToTheHeldCommandWhichConserves) {
+  TempDir dir("sc-servo-default");
+  const auto file = dir.path() / "sc.toml";
+  WriteFile(file, ServoToml(""));  // control_sampling left to its default
+  const ExperimentReport rep = RunExperimentFile(file.string(), Quiet(dir.path() / "out", true));
+  const auto out = dir.path() / "out" / "spacecraft_control";
+  EXPECT_TRUE(rep.warnings.empty()) << rep.warnings.front();
+  EXPECT_NE(ReadFile(out / "summary.md").find("zero-order hold"), std::string::npos);
+  for (const auto& row : ReadCsv(out / "summary.csv").rows) {
+    EXPECT_EQ(row.at("unresolved_substeps"), "0") << row.at("case") << " " << row.at("initial");
+    EXPECT_EQ(row.at("law_evaluations"), std::to_string(std::stol(row.at("steps")) + 1 + 3))
+        << "one law evaluation per row t_k (plus three at t = 0): the held command";
+    EXPECT_LT(std::stod(row.at("momentum_drift")), 1e-9)
+        << row.at("case") << " " << row.at("initial");
+  }
 }
 
 }  // namespace

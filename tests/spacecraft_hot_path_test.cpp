@@ -1,7 +1,8 @@
 // The 4-CMG spacecraft hot path allocates nothing (STYLE.md point 5): one closed-loop evaluation
 // (eq. 25 → steering law → eq. 4) and a whole RK4 run without recording, for every analytic law.
 // Allocations are counted by interposing malloc (operator new and Eigen both end there). Under
-// AddressSanitizer, which owns malloc, the count is not available and the tests are skipped.
+// AddressSanitizer or ThreadSanitizer, which own malloc (TSan's start-up crashes in an interposed
+// one), the count is not available and the tests are skipped.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -13,11 +14,11 @@
 
 // GCC defines __SANITIZE_ADDRESS__; Clang 14 only answers __has_feature(address_sanitizer).
 #if defined(__has_feature)
-#if __has_feature(address_sanitizer)
-#define CMGLAB_UNDER_ASAN 1
+#if __has_feature(address_sanitizer) || __has_feature(thread_sanitizer)
+#define CMGLAB_UNDER_SANITIZER 1
 #endif
 #endif
-#if defined(__SANITIZE_ADDRESS__) || defined(CMGLAB_UNDER_ASAN)
+#if defined(__SANITIZE_ADDRESS__) || defined(__SANITIZE_THREAD__) || defined(CMGLAB_UNDER_SANITIZER)
 #define CMGLAB_COUNT_MALLOC 0
 #else
 #define CMGLAB_COUNT_MALLOC 1
@@ -63,7 +64,7 @@ LawOptions Law(const std::string& name, IndexId id = IndexId::kV3) {
 class HotPath : public ::testing::TestWithParam<LawOptions> {
  protected:
   void SetUp() override {
-    if (!CMGLAB_COUNT_MALLOC) GTEST_SKIP() << "malloc is not countable under AddressSanitizer";
+    if (!CMGLAB_COUNT_MALLOC) GTEST_SKIP() << "malloc is not countable under a sanitizer";
   }
 };
 
@@ -117,7 +118,7 @@ TEST_P(HotPath, RunAllocationsDoNotGrowWithSteps) {
 
 // The counter itself: a heap vector and a dynamic Eigen vector are seen.
 TEST(HotPathCounter, SeesAllocations) {
-  if (!CMGLAB_COUNT_MALLOC) GTEST_SKIP() << "malloc is not countable under AddressSanitizer";
+  if (!CMGLAB_COUNT_MALLOC) GTEST_SKIP() << "malloc is not countable under a sanitizer";
   Counter c;
   std::vector<double> v(10);
   Eigen::VectorXd x = Eigen::VectorXd::Zero(10);

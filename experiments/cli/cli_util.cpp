@@ -29,6 +29,8 @@ void PrintReport(const ExperimentReport& rep) {
   std::cerr << "cmglab: " << rep.kind << ": wrote " << rep.dir.string() << std::endl;
   for (const auto& n : rep.notes)
     std::cerr << "cmglab: " << rep.kind << ": note: " << n << std::endl;
+  for (const auto& w : rep.warnings)
+    std::cerr << "cmglab: " << rep.kind << ": warning: " << w << std::endl;
 }
 
 }  // namespace cmglab::cli

@@ -122,7 +122,7 @@ Action AddReproduce(CLI::App& app) {
   return [cmd, a]() -> int {
     if (!*cmd) return -1;
     std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(SourceDir() / "experiments"))
+    for (const auto& e : std::filesystem::directory_iterator(DataDir() / "experiments"))
       if (e.path().extension() == ".toml" && !a->evaluation_only) files.push_back(e.path());
     std::sort(files.begin(), files.end());
     Progress progress(3);

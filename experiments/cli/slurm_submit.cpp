@@ -110,7 +110,7 @@ Action AddSlurmSubmit(CLI::App& app) {
       throw UsageError("slurm-submit: " + a->file + ": experiment is not \"monte_carlo\"");
     const fs::path file = fs::absolute(a->file), out = fs::absolute(a->out);
     const fs::path shards = out / "shards", logs = out / "logs";
-    const fs::path scripts = SourceDir() / "experiments" / "slurm";
+    const fs::path scripts = DataDir() / "experiments" / "slurm";
     CheckShardDir(shards, a->shards);
     const std::string exe = fs::read_symlink("/proc/self/exe").string();
     fs::create_directories(logs);

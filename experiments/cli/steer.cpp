@@ -1,6 +1,7 @@
 // cmglab steer --law lee --index V3 --gamma-deg g1,g2,g3,g4 --torque u1,u2,u3 [--beta-deg B]
 //   [--array …] [--c 0.001] [--rho 1] [--th 0.1] [--hessian exact|paper] [--time t]
 //   [--rate-limit r] [--floor] [--backend analytic|ceres|ipopt|nlopt [--problem full|model]]
+//   [--param NAME=VALUE]... (a parameter the law declares, e.g. --law dsea --param d0=2)
 // A solver back-end solves eq. (8) (exact Hessian); the JSON then has a "solver" object.
 #include "cli_util.hpp"
 #include "cmglab/steering/law.hpp"
@@ -17,6 +18,7 @@ struct SteerArgs {
   std::vector<double> torque;
   double time = 0;
   const CLI::Option* problem = nullptr;
+  std::vector<std::string> params;  // NAME=VALUE, the law's own parameters
 };
 
 // The registries' own errors for a law or back-end name (the messages MakeSteeringLaw gives).
@@ -56,6 +58,32 @@ void AddLawOptions(CLI::App* cmd, SteerArgs* a) {
       cmd, "--problem", &o.problem, ProblemChoices(),
       [](const std::string& s) { ProblemKindFromString(s); },
       "eq. (8) as written or its quadratic model (solver back-ends; default full)");
+  std::string declared;
+  for (const auto& name : SteeringLawNames())
+    for (const auto& p : FindSteeringLaw(name)->parameters)
+      declared += (declared.empty() ? "" : ", ") + name + ": " + p.name;
+  cmd->add_option("--param", a->params,
+                  "NAME=VALUE, a parameter the law declares (repeatable; see "
+                  "docs/steering.md#law-parameters): " +
+                      declared)
+      ->type_name("NAME=VALUE");
+}
+
+// --param NAME=VALUE into the law's parameters ("<law>.<name>"); MakeSteeringLaw checks them.
+void ReadParams(const std::vector<std::string>& params, LawOptions* o) {
+  for (const auto& p : params) {
+    const size_t eq = p.find('=');
+    double v = 0;
+    size_t used = 0;
+    try {
+      if (eq != std::string::npos) v = std::stod(p.substr(eq + 1), &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (eq == std::string::npos || eq == 0 || used == 0 || used != p.size() - eq - 1)
+      throw UsageError("--param: expected NAME=NUMBER, got '" + p + "'");
+    o->parameters[o->law + "." + p.substr(0, eq)] = v;
+  }
 }
 
 nlohmann::ordered_json Steer(const SteerArgs& a) {
@@ -65,7 +93,9 @@ nlohmann::ordered_json Steer(const SteerArgs& a) {
   const State s = ReadState(a.state);
   const Vec3 u = ReadVec3("--torque", a.torque);
   const ArrayModel<kDynamic> model(s.array);
-  const auto law = MakeSteeringLaw<kDynamic>(a.law);
+  LawOptions options = a.law;
+  ReadParams(a.params, &options);
+  const auto law = MakeSteeringLaw<kDynamic>(options);
   SteerWorkspace<kDynamic> ws;
   SteerResult<kDynamic> r;
   law->Compute(model, s.gamma, u, a.time, &ws, &r);

@@ -315,7 +315,7 @@ int CountFunctionLines(const std::filesystem::path& file, const std::string& sig
 }
 
 void WriteEvaluation(const std::filesystem::path& dir, const BenchmarkPass& bench) {
-  WriteEvaluation(dir, SourceDir() / "experiments", bench);
+  WriteEvaluation(dir, DataDir() / "experiments", bench);
 }
 
 void WriteEvaluation(const std::filesystem::path& dir, const std::filesystem::path& experiments,
@@ -326,7 +326,7 @@ void WriteEvaluation(const std::filesystem::path& dir, const std::filesystem::pa
                   {dir, experiments, "monte_carlo"},
                   bench};
   Bests best;
-  const Table t1 = IndicesTable(in, SourceDir() / "lib" / "src" / "indices", &best);
+  const Table t1 = IndicesTable(in, DataDir() / "lib" / "src" / "indices", &best);
   const Table t2 = FormulationsTable(in);
   const Table t3 = BaselinesTable(in, &best);
   std::ostringstream md;

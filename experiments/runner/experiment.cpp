@@ -106,6 +106,17 @@ LawOptions ReadLawDefaults(const ConfigTable& t) {
   o.dither_phase = Eigen::Vector3d(ph[0], ph[1], ph[2]);
   o.lg_gain = t.Number("lg_gain", o.lg_gain, Range::Any());
   o.rate_limit = t.Number("rate_limit", o.rate_limit, Range::NonNegative());
+  // [law.<law>]: the parameters a law declares for itself (LawParameter), checked against their
+  // declared ranges; an undeclared key is an unknown key.
+  for (const std::string& law : SteeringLawNames()) {
+    const SteeringLawDefinition* d = FindSteeringLaw(law);
+    if (d->parameters.empty() || !t.Has(law)) continue;
+    const ConfigTable sub = t.Table(law);
+    for (const LawParameter& p : d->parameters)
+      if (sub.Has(p.name))
+        o.parameters[law + "." + p.name] =
+            sub.Number(p.name, std::nullopt, Range::Closed(p.min, p.max));
+  }
   return o;
 }
 

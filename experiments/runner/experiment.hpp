@@ -28,6 +28,10 @@ struct ExperimentReport {
   std::string kind;
   std::filesystem::path dir;
   std::vector<std::string> notes;  // e.g. "matplotlib is missing: figures not drawn"
+  // Results the run wrote but whose accuracy it could not vouch for (e.g. a servo run whose error
+  // control stayed above its tolerance); the CLI prints each as "warning:" on stderr, and the
+  // experiment repeats them in its summary.md.
+  std::vector<std::string> warnings;
 };
 
 using ExperimentFn = ExperimentReport (*)(const Config&, const ExperimentContext&);
@@ -46,7 +50,7 @@ std::vector<std::string> ExperimentKinds();
 // [array] name = "pyramid4", beta_deg = 54.7356…
 Array ReadArray(const ConfigTable& t);
 // [law] c, rho, W_diag, b_floor, lambda0, mu, dither_amplitude, dither_frequency, dither_phase,
-// lg_gain, rate_limit
+// lg_gain, rate_limit; [law.<law>] the parameters a law declares (e.g. [law.dsea] d0 = 3)
 LawOptions ReadLawDefaults(const ConfigTable& t);
 // Cases by the naming rule (case_name.hpp); each name is validated against the registry now.
 std::vector<std::pair<std::string, LawOptions>> ReadCases(const ConfigTable& root,

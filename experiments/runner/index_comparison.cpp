@@ -194,10 +194,10 @@ ExperimentReport RunIndexComparison(const Config& cfg, const ExperimentContext& 
   out.WriteText("series.csv", series.csv.text());
   out.WriteText("summary.csv", summary.text());
   out.WriteText("summary.md", SummaryMarkdown(s, points, md, MeasuredClaims(series.values)));
-  ExperimentReport rep{"index_comparison", out.final_path(), {}};
+  ExperimentReport rep{"index_comparison", out.final_path(), {}, {}};
   if (ctx.plots) {
     const std::string why = RunPlotScript(
-        SourceDir() / "experiments" / "plots" / "index_comparison.py", {out.staging().string()});
+        DataDir() / "experiments" / "plots" / "index_comparison.py", {out.staging().string()});
     if (!why.empty()) rep.notes.push_back(why);
   }
   out.Commit();

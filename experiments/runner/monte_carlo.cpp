@@ -92,7 +92,7 @@ ExperimentReport Sweep(const Settings& s, const std::string& toml_text,
                       std::to_string(o.shard->index) +
                       "\nshards = " + std::to_string(o.shard->count) +
                       "\nquick = " + (s.quick ? "true" : "false") + "\n");
-    ExperimentReport rep{"monte_carlo", out.final_path(), {}};
+    ExperimentReport rep{"monte_carlo", out.final_path(), {}, {}};
     for (const auto& k : s.skipped) rep.notes.push_back("skipped case " + k);
     out.Commit();
     return rep;

@@ -260,13 +260,13 @@ ExperimentReport WriteResults(const Settings& s, const Table& t, const Experimen
   out.WriteText("pairwise.csv", pairwise.text());
   out.WriteText("summary.md", SummaryMarkdown(s, t, per_case.md, matrices));
 
-  ExperimentReport rep{"monte_carlo", out.final_path(), {}};
+  ExperimentReport rep{"monte_carlo", out.final_path(), {}, {}};
   for (const auto& k : s.skipped) rep.notes.push_back("skipped case " + k);
   if (ctx.plots) {
     std::vector<std::string> names;
     for (const auto& c : s.cases) names.push_back(c.first);
     const std::string why =
-        RunPlotScript(SourceDir() / "experiments" / "plots" / "monte_carlo.py",
+        RunPlotScript(DataDir() / "experiments" / "plots" / "monte_carlo.py",
                       {out.staging().string(), Join(names), FormatNumber(s.condition_threshold)});
     if (!why.empty()) rep.notes.push_back(why);
   }

@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <fstream>
 #include <stdexcept>
 
@@ -50,6 +51,29 @@ std::string RunPlotScript(const std::filesystem::path& script,
   return "";
 }
 
-std::filesystem::path SourceDir() { return CMGLAB_SOURCE_DIR; }
+std::filesystem::path DataDir() {
+  namespace fs = std::filesystem;
+  auto holds = [](const fs::path& d) {
+    std::error_code ec;
+    return fs::is_directory(d / "experiments", ec);
+  };
+  if (const char* env = std::getenv("CMGLAB_DATA_DIR"); env && *env) {
+    if (!holds(env))
+      throw std::runtime_error(std::string("CMGLAB_DATA_DIR=") + env +
+                               ": no experiments/ folder there (it names the folder that holds "
+                               "experiments/, e.g. <prefix>/share/cmglab)");
+    return env;
+  }
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  const fs::path installed = ec ? fs::path() : exe.parent_path().parent_path() / "share" / "cmglab";
+  if (!installed.empty() && holds(installed)) return installed;
+  if (holds(CMGLAB_SOURCE_DIR)) return CMGLAB_SOURCE_DIR;
+  throw std::runtime_error(
+      "no cmglab data folder (experiments/, plots, index sources): not in " +
+      (installed.empty() ? std::string("<program>/../share/cmglab") : installed.string()) +
+      " nor in the source tree " + std::string(CMGLAB_SOURCE_DIR) +
+      "; set CMGLAB_DATA_DIR to the folder that holds experiments/");
+}
 
 }  // namespace cmglab

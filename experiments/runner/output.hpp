@@ -6,8 +6,7 @@
 #include <vector>
 
 #include "cmglab/io/csv.hpp"  // FormatNumber, CsvWriter: the one CSV module
-
-#include "markdown.hpp"  // MarkdownTable for the summaries
+#include "markdown.hpp"       // MarkdownTable for the summaries
 
 namespace cmglab {
 
@@ -47,8 +46,13 @@ void RemoveStaleLeftovers(const std::filesystem::path& parent, const std::string
 std::string RunPlotScript(const std::filesystem::path& script,
                           const std::vector<std::string>& args);
 
-// The repository root (for experiments/*.toml and plotting scripts): CMGLAB_SOURCE_DIR at build
-// time.
-std::filesystem::path SourceDir();
+// The folder that holds the program's data, laid out as the repository: experiments/ (the
+// experiment files, plots/, slurm/) and lib/src/indices/ (the LOC column of EVALUATION.md). The
+// first of
+//   1. $CMGLAB_DATA_DIR, when set (an error if it has no experiments/ folder);
+//   2. <dir of the running program>/../share/cmglab (the installed layout, cmake --install);
+//   3. the source tree this program was built from (CMGLAB_SOURCE_DIR at build time)
+// that holds experiments/. std::runtime_error naming every place tried when none does.
+std::filesystem::path DataDir();
 
 }  // namespace cmglab

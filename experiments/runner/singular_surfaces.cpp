@@ -147,10 +147,10 @@ ExperimentReport RunSingularSurfaces(const Config& cfg, const ExperimentContext&
   out.WriteText("points.csv", points.text());
   out.WriteText("summary.csv", summary.text());
   out.WriteText("summary.md", SummaryMarkdown(s, md));
-  ExperimentReport rep{"singular_surfaces", out.final_path(), {}};
+  ExperimentReport rep{"singular_surfaces", out.final_path(), {}, {}};
   if (ctx.plots) {
     const std::string why = RunPlotScript(
-        SourceDir() / "experiments" / "plots" / "singular_surfaces.py", {out.staging().string()});
+        DataDir() / "experiments" / "plots" / "singular_surfaces.py", {out.staging().string()});
     if (!why.empty()) rep.notes.push_back(why);
   }
   out.Commit();

@@ -139,7 +139,7 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
   const auto sweep_md = WriteSweepCsv(s, sweep.rows, out);
   out.WriteText("summary.md", SummaryMarkdown(s, md, sweep_md, sweep.rows, ran, dev));
 
-  ExperimentReport rep{s.folder, out.final_path(), {}};
+  ExperimentReport rep{s.folder, out.final_path(), {}, AccuracyWarnings(s, ran)};
   for (const auto& k : s.skipped) rep.notes.push_back("skipped case " + k);
   if (ctx.plots) {
     std::vector<std::string> names, figure, initials;
@@ -148,7 +148,7 @@ ExperimentReport RunSpacecraftControl(const Config& cfg, const ExperimentContext
       if (std::find(names.begin(), names.end(), f) != names.end()) figure.push_back(f);
     for (const auto& ic : s.initials) initials.push_back(ic.name);
     const std::string why =
-        RunPlotScript(SourceDir() / "experiments" / "plots" / "spacecraft_control.py",
+        RunPlotScript(DataDir() / "experiments" / "plots" / "spacecraft_control.py",
                       {out.staging().string(), s.fig5_initial, s.fig6_initial, Join(figure),
                        Join(names), Join(initials)});
     if (!why.empty()) rep.notes.push_back(why);

@@ -64,9 +64,14 @@ void ReadSpacecraft(const ConfigTable& root, Settings& s) {
   s.omega0 = ToVec3(sc.Numbers("omega0", std::vector<double>{0.01, 0.05, -0.01}, 3));
   ReadServo(sc, s.params.inertia, &s.run.servo);
   // control_sampling: when eq. (25) and the law are evaluated in a servo mode
-  // (spacecraft_simulation.hpp).
+  // (spacecraft_simulation.hpp). Default with a servo: "zero_order_hold", the mode that conserves
+  // momentum (a continuous controller with the hard rate clip slides along the singular surface,
+  // which error control resolves only at its floor: docs/spacecraft.md#control-sampling).
+  const char* sampling_default =
+      s.run.servo.mode == GimbalServoMode::kIdeal ? "continuous" : "zero_order_hold";
   try {
-    s.run.control_sampling = ControlSamplingFromString(sc.String("control_sampling", "continuous"));
+    s.run.control_sampling =
+        ControlSamplingFromString(sc.String("control_sampling", sampling_default));
   } catch (const std::invalid_argument& e) {
     sc.Fail("control_sampling", e.what());
   }

@@ -68,6 +68,11 @@ struct Ran {
   std::vector<double> t, omega, condition_number, rate_norm;  // every step
 };
 
+// One line per run whose substep error control stayed above its tolerance (unresolved_substeps
+// > 0): the case, the initial condition, the count and the setting that avoids it. Empty when
+// every substep met the tolerance (or without error control).
+std::vector<std::string> AccuracyWarnings(const Settings& s, const std::vector<Ran>& ran);
+
 // The (initial, case) run, or nullptr.
 const Ran* Find(const std::vector<Ran>& ran, const std::string& initial, const std::string& name);
 

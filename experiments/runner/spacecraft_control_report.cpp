@@ -96,6 +96,27 @@ std::vector<std::string> SummaryCells(const Settings& s, const Ran& r, double dr
 
 }  // namespace
 
+std::vector<std::string> AccuracyWarnings(const Settings& s, const std::vector<Ran>& ran) {
+  std::vector<std::string> w;
+  const bool held = s.run.control_sampling == ControlSampling::kZeroOrderHold;
+  for (const auto& r : ran) {
+    const SpacecraftRunStats& st = r.stats;
+    if (st.unresolved_substeps == 0) continue;
+    std::ostringstream m;
+    m << "case " << r.name << " from " << r.initial << ": " << st.unresolved_substeps << " of "
+      << st.rk4_substeps << " RK4 substeps stayed above the error tolerance "
+      << FormatNumber(s.run.servo.step_tolerance)
+      << " at the smallest substep (unresolved_substeps), so its momentum_drift "
+      << FormatNumber(st.momentum_drift) << " and the other columns carry integration error; "
+      << (held ? "a smaller servo_max_step_ratio (finer substeps) avoids it"
+               : "control_sampling = \"zero_order_hold\" (the command held over each dt) avoids "
+                 "it")
+      << " (docs/spacecraft.md#control-sampling)";
+    w.push_back(m.str());
+  }
+  return w;
+}
+
 const Ran* Find(const std::vector<Ran>& ran, const std::string& initial, const std::string& name) {
   for (const auto& r : ran)
     if (r.initial == initial && r.name == name) return &r;
@@ -274,6 +295,10 @@ std::string SummaryMarkdown(const Settings& s, const std::vector<std::vector<std
   std::ostringstream m;
   m << Intro(s, md) << SweepSection(s, sweep_md);
   m << ClaimsSection(s, sweep, ran, dev);  // paper §4.3, each claim as a measurable criterion
+  if (const auto warnings = AccuracyWarnings(s, ran); !warnings.empty()) {
+    m << "\n## Warnings\n\n";
+    for (const auto& w : warnings) m << "- " << w << "\n";
+  }
   if (!s.skipped.empty()) {
     m << "\nSkipped cases:\n";
     for (const auto& k : s.skipped) m << "- " << k << "\n";

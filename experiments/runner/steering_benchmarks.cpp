@@ -214,7 +214,7 @@ void RunFigures(const BenchSettings& s, const StagedDirectory& out, ExperimentRe
   for (const auto& c : s.cases) cases += (cases.empty() ? "" : ",") + c.name;
   for (const auto& l : s.figure_laws) laws += (laws.empty() ? "" : ",") + l;
   const std::string why =
-      RunPlotScript(SourceDir() / "experiments" / "plots" / "steering_benchmarks.py",
+      RunPlotScript(DataDir() / "experiments" / "plots" / "steering_benchmarks.py",
                     {out.staging().string(), cases, laws});
   if (!why.empty()) rep->notes.push_back(why);
 }
@@ -241,7 +241,7 @@ ExperimentReport RunSteeringBenchmarks(const Config& cfg, const ExperimentContex
   }
   card.EndSuite(s.skipped, s.backend_duration);
   card.Write(out);
-  ExperimentReport rep{"steering_benchmarks", out.final_path(), {}};
+  ExperimentReport rep{"steering_benchmarks", out.final_path(), {}, {}};
   for (const auto& k : s.skipped) rep.notes.push_back("skipped law " + k);
   if (ctx.plots) RunFigures(s, out, &rep);
   out.Commit();

@@ -244,7 +244,7 @@ void DrawFigures(const TorqueSettings& s, const std::vector<std::string>& ran,
     return v;
   };
   const std::string why = RunPlotScript(
-      SourceDir() / "experiments" / "plots" / "torque_generation.py",
+      DataDir() / "experiments" / "plots" / "torque_generation.py",
       {out.staging().string(), Join(present(s.fig3)), Join(present(s.fig4)), Join(ran)});
   if (!why.empty()) rep->notes.push_back(why);
 }
@@ -269,7 +269,7 @@ ExperimentReport RunTorqueGenerationExperiment(const Config& cfg, const Experime
   }
   out.WriteText("summary.csv", summary.text());
   out.WriteText("summary.md", SummaryMarkdown(s, header, md));
-  ExperimentReport rep{"torque_generation", out.final_path(), {}};
+  ExperimentReport rep{"torque_generation", out.final_path(), {}, {}};
   for (const auto& k : s.skipped) rep.notes.push_back("skipped case " + k);
   if (ctx.plots) DrawFigures(s, ran, out, &rep);
   out.Commit();

@@ -94,9 +94,13 @@ def _out_dir(out):
 
 def _report(d):
     import pathlib
+    import warnings
 
     d = dict(d)
     d["dir"] = pathlib.Path(d["dir"])
+    # Results whose accuracy the run could not vouch for (as the CLI's "warning:" lines).
+    for w in d["warnings"]:
+        warnings.warn("%s: %s" % (d["kind"], w), RuntimeWarning, stacklevel=3)
     return d
 
 
@@ -109,7 +113,9 @@ def run(path_to_toml, out=None, *, quick=False, plots=True, verbose=False):
     quick: reduced horizons (smoke test). plots: draw the figures (needs matplotlib).
     verbose: progress lines on stderr. The GIL is released while it runs.
 
-    Returns a dict: kind (str), dir (pathlib.Path of OUT/<experiment>), notes (list of str).
+    Returns a dict: kind (str), dir (pathlib.Path of OUT/<experiment>), notes (list of str),
+    warnings (list of str: results whose accuracy the run could not vouch for, e.g. a servo run
+    whose error control failed; each is also issued as a RuntimeWarning).
     Raises ValueError for a bad file (message "FILE:LINE:COL: key '...': ..." as the CLI prints).
     """
     return _report(_cmglab._run(_os.fspath(path_to_toml), _out_dir(out), quick, plots, verbose))

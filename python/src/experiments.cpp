@@ -15,6 +15,7 @@ py::dict Report(const ExperimentReport& r) {
   d["kind"] = r.kind;
   d["dir"] = r.dir.string();
   d["notes"] = r.notes;
+  d["warnings"] = r.warnings;
   return d;
 }
 

@@ -158,6 +158,12 @@ PYBIND11_MODULE(_cmglab, m) {
     }
   });
   cmglab::solvers::RegisterAll();  // the compiled solver back-ends of eq. (8)
+  // At import, under the GIL: pybind11's NumPy API table (npy_api::get) is a function-local static
+  // whose first use imports numpy.core.multiarray, Python code that releases and retakes the GIL.
+  // Left to the first array a binding returns, one Python thread initialises it while another,
+  // holding the GIL, waits on the static's guard: a deadlock at 0 % CPU (four threads' first
+  // concurrent simulate_torque). Python threads' tests: python/tests/test_threads.py.
+  py::detail::npy_api::get();
   m.attr("__version__") = CMGLAB_VERSION;
   BindArrays(m);
   BindIndices(m);

@@ -1,5 +1,6 @@
 // cmglab.SteeringLaw: one steering law on one array; .rates and .step on the same dynamic-size
 // path as `cmglab steer` (same bits), the 4-CMG fixed-size law for the simulations (sim.cpp).
+#include <algorithm>
 #include <set>
 
 #include "bindings.hpp"
@@ -31,9 +32,19 @@ const std::set<std::string>& KnownOptions() {
 void ApplyLawOptions(const py::kwargs& kw, LawOptions* o) {
   for (const auto& [key_obj, value] : kw) {
     const std::string key = py::str(key_obj);
+    // A parameter the law declares for itself (LawParameter): checked by MakeSteeringLaw.
+    const SteeringLawDefinition* d = FindSteeringLaw(o->law);
+    const bool declared = d && std::any_of(d->parameters.begin(), d->parameters.end(),
+                                           [&](const LawParameter& p) { return p.name == key; });
+    if (declared) {
+      o->parameters[o->law + "." + key] = py::cast<double>(value);
+      continue;
+    }
     if (!KnownOptions().count(key)) {
       std::string known;
       for (const auto& k : KnownOptions()) known += (known.empty() ? "" : ", ") + k;
+      if (d)
+        for (const auto& p : d->parameters) known += ", " + p.name + " (" + o->law + ")";
       throw std::invalid_argument("unknown law option '" + key + "' (known: " + known + ")");
     }
     if (key == "W") {
@@ -192,6 +203,7 @@ void BindSteering(py::module_& m) {
           [](const std::string& name, const ArrayArg& array, std::optional<double> beta_deg,
              const py::kwargs& kw) {
             LawOptions defaults;
+            defaults.law = name.substr(0, name.find('-'));  // whose declared parameters kw may set
             ApplyLawOptions(kw, &defaults);
             return std::make_unique<LawHandle>(ParseCaseName(name, defaults),
                                                ResolveArray(array, beta_deg));

@@ -11,6 +11,7 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "cmglab/io/csv.hpp"
 #include "cmglab/small_cholesky.hpp"
 #include "cmglab/util.hpp"
 #include "laws_internal.hpp"
@@ -133,12 +134,35 @@ Laws& TheLaws() {
     using namespace internal;
     auto* l = new Laws;  // never destroyed: other static objects may use it late
     l->laws = {
-        {"pinv", "Moore-Penrose pseudo-inverse", false, &MakePinvLaw<4>, &MakePinvLaw<kDynamic>},
-        {"lee", "Lee et al. analytic law, eq. (7)", true, &MakeLeeLaw<4>, &MakeLeeLaw<kDynamic>},
-        {"sr", "singularity-robust inverse", false, &MakeSrLaw<4>, &MakeSrLaw<kDynamic>},
-        {"gsr", "generalized SR inverse (dither)", false, &MakeGsrLaw<4>, &MakeGsrLaw<kDynamic>},
-        {"sda", "singular direction avoidance", false, &MakeSdaLaw<4>, &MakeSdaLaw<kDynamic>},
-        {"lg", "local-gradient null motion on det", false, &MakeLgLaw<4>, &MakeLgLaw<kDynamic>},
+        {"pinv",
+         "Moore-Penrose pseudo-inverse",
+         false,
+         &MakePinvLaw<4>,
+         &MakePinvLaw<kDynamic>,
+         {}},
+        {"lee",
+         "Lee et al. analytic law, eq. (7)",
+         true,
+         &MakeLeeLaw<4>,
+         &MakeLeeLaw<kDynamic>,
+         {}},
+        {"sr", "singularity-robust inverse", false, &MakeSrLaw<4>, &MakeSrLaw<kDynamic>, {}},
+        {"gsr",
+         "generalized SR inverse (dither)",
+         false,
+         &MakeGsrLaw<4>,
+         &MakeGsrLaw<kDynamic>,
+         {}},
+        {"sda", "singular direction avoidance", false, &MakeSdaLaw<4>, &MakeSdaLaw<kDynamic>, {}},
+        {"lg", "local-gradient null motion on det", false, &MakeLgLaw<4>, &MakeLgLaw<kDynamic>, {}},
+        {"dsea", "directional singularity escape and avoidance (Valk et al. 2018)", false,
+         &MakeDseaLaw<4>, &MakeDseaLaw<kDynamic>, DseaParameters()},
+        {"wie2005",
+         "Wie's singularity escape logic (2005): off-diagonal W and dither",
+         false,
+         &MakeWie2005Law<4>,
+         &MakeWie2005Law<kDynamic>,
+         {}},
     };
     return l;
   }();
@@ -152,6 +176,57 @@ bool IsAlnumName(const std::string& s) {
 
 }  // namespace
 
+double LawParameterValue(const LawOptions& o, const std::string& name) {
+  if (const auto it = o.parameters.find(o.law + "." + name); it != o.parameters.end())
+    return it->second;
+  if (const SteeringLawDefinition* d = FindSteeringLaw(o.law))
+    for (const auto& p : d->parameters)
+      if (p.name == name) return p.default_value;
+  throw std::invalid_argument("law '" + o.law + "' has no parameter '" + name + "'");
+}
+
+bool CheckLawParameters(const LawOptions& o, std::string* error) {
+  for (const auto& [key, value] : o.parameters) {
+    const size_t dot = key.find('.');
+    const std::string law = key.substr(0, dot),
+                      name = dot == std::string::npos ? "" : key.substr(dot + 1);
+    const SteeringLawDefinition* d = FindSteeringLaw(law);
+    const LawParameter* found = nullptr;
+    if (d)
+      for (const auto& p : d->parameters)
+        if (p.name == name) found = &p;
+    if (!found) {
+      std::vector<std::string> names;
+      if (d)
+        for (const auto& p : d->parameters) names.push_back(p.name);
+      if (error)
+        *error = !d ? "parameter '" + key + "': no law '" + law + "'"
+                    : "law '" + law + "' has no parameter '" + name + "' (its parameters: " +
+                          (names.empty() ? std::string("none") : Join(names, ", ")) + ")";
+      return false;
+    }
+    if (law == o.law && !(std::isfinite(value) && value >= found->min && value <= found->max)) {
+      if (error)
+        *error = "parameter " + key + " = " + FormatNumber(value) + " is outside [" +
+                 FormatNumber(found->min) + ", " + FormatNumber(found->max) + "]";
+      return false;
+    }
+  }
+  return true;
+}
+
+std::string LawParameterTable() {
+  std::string t =
+      "| law | parameter | default | range | unit | meaning |\n| --- | --- | --- | --- | --- | --- "
+      "|\n";
+  for (const auto& law : TheLaws().laws)
+    for (const auto& p : law.parameters)
+      t += "| `" + law.name + "` | `" + p.name + "` | " + FormatNumber(p.default_value) + " | [" +
+           FormatNumber(p.min) + ", " + FormatNumber(p.max) + "] | " + p.unit + " | " + p.doc +
+           " |\n";
+  return t;
+}
+
 void RegisterSteeringLaw(SteeringLawDefinition law) {
   Laws& r = TheLaws();
   std::lock_guard<std::mutex> lock(r.mutex);
@@ -159,6 +234,14 @@ void RegisterSteeringLaw(SteeringLawDefinition law) {
   if (!IsAlnumName(law.name)) throw std::invalid_argument(what + "the name must be alphanumeric");
   if (!law.make4 || !law.make_dynamic)
     throw std::invalid_argument(what + "both factories are required");
+  for (const auto& p : law.parameters) {
+    const bool named = !p.name.empty() && std::all_of(p.name.begin(), p.name.end(), [](char c) {
+      return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+    });
+    if (!named || !(p.min <= p.default_value && p.default_value <= p.max))
+      throw std::invalid_argument(what + "parameter '" + p.name +
+                                  "' needs a name of letters, digits, '_' and a default in range");
+  }
   for (const auto& l : r.laws)
     if (l.name == law.name) throw std::invalid_argument(what + "the name is taken");
   for (const auto& b : r.backends)
@@ -218,7 +301,8 @@ bool SteeringBackendIsThreadSafe(const std::string& name) {
 template <int N>
 std::unique_ptr<SteeringLaw<N>> MakeSteeringLaw(const LawOptions& options) {
   std::string error;
-  if (!options.IsValid(&error)) throw std::invalid_argument("law '" + options.law + "': " + error);
+  if (!options.IsValid(&error) || !CheckLawParameters(options, &error))
+    throw std::invalid_argument("law '" + options.law + "': " + error);
   if (options.backend != "analytic") {
     if (options.law != "lee") {
       throw std::invalid_argument("back-end '" + options.backend +

@@ -41,12 +41,15 @@ class RuleLaw final : public SteeringLaw<N> {
   }                                                               \
   CMGLAB_INSTANTIATE_LAW(fn)
 
-CMGLAB_DECLARE_LAW(MakePinvLaw)  // pinv.cpp
-CMGLAB_DECLARE_LAW(MakeLeeLaw)   // lee.cpp
-CMGLAB_DECLARE_LAW(MakeSrLaw)    // sr.cpp (sr)
-CMGLAB_DECLARE_LAW(MakeGsrLaw)   // sr.cpp (gsr)
-CMGLAB_DECLARE_LAW(MakeSdaLaw)   // sda.cpp
-CMGLAB_DECLARE_LAW(MakeLgLaw)    // lg.cpp
+CMGLAB_DECLARE_LAW(MakePinvLaw)              // pinv.cpp
+CMGLAB_DECLARE_LAW(MakeLeeLaw)               // lee.cpp
+CMGLAB_DECLARE_LAW(MakeSrLaw)                // sr.cpp (sr)
+CMGLAB_DECLARE_LAW(MakeGsrLaw)               // sr.cpp (gsr)
+CMGLAB_DECLARE_LAW(MakeSdaLaw)               // sda.cpp
+CMGLAB_DECLARE_LAW(MakeLgLaw)                // lg.cpp
+CMGLAB_DECLARE_LAW(MakeDseaLaw)              // dsea.cpp
+CMGLAB_DECLARE_LAW(MakeWie2005Law)           // wie2005.cpp
+std::vector<LawParameter> DseaParameters();  // dsea.cpp
 
 // Solves A x = b for the symmetric 3×3 A; returns false if A is singular to working precision
 // (reciprocal condition below 1e-14) or the result is not finite.

@@ -7,6 +7,8 @@
 //   gsr   generalized SR inverse (Wie, Bailey & Heiberg 2001) γ̇ = Fᵀ(FFᵀ + λE(t))⁻¹u
 //   sda   singular direction avoidance (Ford & Hall 2000)
 //   lg    local-gradient null motion on det(FFᵀ)
+//   dsea  directional singularity escape and avoidance (Valk, Berry & Vallery 2018)
+//   wie2005  Wie's singularity escape/avoidance logic (2005): off-diagonal weights and dither
 //
 // The laws are those of the registry (SteeringLawNames(); RegisterSteeringLaw adds one).
 //
@@ -21,6 +23,7 @@
 #pragma once
 
 #include <functional>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <string>
@@ -63,6 +66,11 @@ struct LawOptions {
   // Variant of eq. (8) a solver back-end solves: "full" (V at γ + cγ̇) or "model" (its quadratic
   // model, = eq. 7 with ρ = 1); see cmglab/steering/problem.hpp. Ignored by "analytic".
   std::string problem = "full";
+  // Parameters a law declares for itself (SteeringLawDefinition::parameters), keyed
+  // "<law>.<name>", e.g. "dsea.d0"; a law reads them with LawParameterValue, which gives the
+  // declared default for a missing one. Keys of other laws are carried and ignored, so one
+  // LawOptions can hold the defaults of every case of an experiment.
+  std::map<std::string, double> parameters;
 
   // Checks ranges (c > 0, ρ ≥ 0, …); on failure writes the reason and returns false.
   bool IsValid(std::string* error) const;
@@ -170,6 +178,18 @@ class SteeringLaw {
 template <int N>
 std::unique_ptr<SteeringLaw<N>> MakeSteeringLaw(const LawOptions& options);
 
+// One parameter a law declares for itself (docs/steering.md#law-parameters). From the declaration
+// come its validation (MakeSteeringLaw), its TOML key ([law.<law>] <name>), its CLI flag
+// (--param <law>.<name>=VALUE), its Python keyword (SteeringLaw("<law>", <name>=VALUE)) and its row
+// in the documentation's table (tests check that the table matches).
+struct LawParameter {
+  std::string name;  // letters, digits and '_'
+  double default_value = 0;
+  double min = 0, max = 0;  // the closed range of valid values
+  std::string unit;         // "" when dimensionless
+  std::string doc;          // one line
+};
+
 struct SteeringLawDefinition {
   std::string name;         // unique; a case name's first token; letters and digits only
   std::string description;  // one line, for help texts
@@ -179,6 +199,7 @@ struct SteeringLawDefinition {
   bool uses_index_derivatives = false;
   std::function<std::unique_ptr<SteeringLaw<4>>(const LawOptions&)> make4;
   std::function<std::unique_ptr<SteeringLaw<kDynamic>>(const LawOptions&)> make_dynamic;
+  std::vector<LawParameter> parameters;  // the law's own parameters (none for most laws)
 };
 // Appends a law. Throws std::invalid_argument for an empty, non-alphanumeric or duplicate name or
 // a missing factory. Register at static-initialisation time or before starting threads.
@@ -186,6 +207,16 @@ void RegisterSteeringLaw(SteeringLawDefinition law);
 std::vector<std::string> SteeringLawNames();  // in registration order, built-ins first
 // The definition of a registered law, or nullptr.
 const SteeringLawDefinition* FindSteeringLaw(const std::string& name);
+// The value of parameter NAME of law o.law: o.parameters["<law>.<name>"] or the declared default.
+// std::invalid_argument if the law does not declare it.
+double LawParameterValue(const LawOptions& o, const std::string& name);
+// Checks o.parameters: every key "<law>.<name>" names a registered law and one of its declared
+// parameters, and every value of o.law's own parameters is finite and in its range. On failure
+// writes the reason (naming the law, the parameter, the value and the range) and returns false.
+bool CheckLawParameters(const LawOptions& o, std::string* error);
+// The Markdown table of every registered law's declared parameters (law, name, default, range,
+// unit, meaning), as docs/steering.md#law-parameters prints it (a test compares the two).
+std::string LawParameterTable();
 
 // Back-ends for `lee` that solve eq. (8) numerically register themselves here (solvers/ calls
 // RegisterSteeringBackend at start-up; the core knows none of them). A back-end that solvers/
@@ -195,9 +226,9 @@ struct SteeringBackend {
   std::string name;
   std::function<std::unique_ptr<SteeringLaw<4>>(const LawOptions&)> make4;
   std::function<std::unique_ptr<SteeringLaw<kDynamic>>(const LawOptions&)> make_dynamic;
-  // False for a library that keeps global state (Ipopt 3.11 with the sequential MUMPS): laws of
-  // such a back-end must not run in two threads at the same time (experiments run them one at a
-  // time, experiments/runner/case_pool.hpp).
+  // False for a library that keeps global state (Ipopt 3.11 with the sequential MUMPS): its
+  // adapter serialises the library's calls with a process-wide lock, so concurrent use is safe but
+  // not parallel; experiments schedule such cases one at a time (experiments/runner/case_pool.hpp).
   bool thread_safe = true;
   bool compiled() const { return static_cast<bool>(make4); }
 };
