@@ -92,8 +92,37 @@ INSTANTIATE_TEST_SUITE_P(
         BadArgs{"backend", "steer --law lee --gamma-deg 1,2,3,4 --torque 1,0,0 --backend quantum",
                 "not compiled in"},
         BadArgs{"subcommand", "frobnicate", "frobnicate"},
+        BadArgs{"param_unknown", "steer --law dsea --gamma-deg 1,2,3,4 --torque 1,0,0 --param dd=1",
+                "law 'dsea' has no parameter 'dd' (its parameters: sigma_acp"},
+        BadArgs{"param_range", "steer --law dsea --gamma-deg 1,2,3,4 --torque 1,0,0 --param d0=-1",
+                "parameter dsea.d0 = -1 is outside [0, inf]"},
+        BadArgs{"param_syntax", "steer --law dsea --gamma-deg 1,2,3,4 --torque 1,0,0 --param d0",
+                "--param: expected NAME=NUMBER, got 'd0'"},
+        BadArgs{"param_other_law",
+                "steer --law pinv --gamma-deg 1,2,3,4 --torque 1,0,0 --param d0=1",
+                "law 'pinv' has no parameter 'd0' (its parameters: none)"},
         BadArgs{"missing_file", "run /nonexistent.toml --out /tmp/cmglab-never", "cannot open"}),
     [](const auto& p) { return p.param.name; });
+
+// A law's declared parameter reaches it from --param: the rates equal the library's with the same
+// parameter, and differ from the default's.
+TEST(CliSteer, ParamSetsTheLawsOwnParameter) {
+  const std::string base = "steer --law dsea --gamma-deg -90,180,90,0 --torque -1,0,0";
+  const CliRun r = Cmglab(base + " --param d0=1.5"), d = Cmglab(base);
+  ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_EQ(d.status, 0) << d.err;
+  const auto j = nlohmann::json::parse(r.out), jd = nlohmann::json::parse(d.out);
+  LawOptions o;
+  o.law = "dsea";
+  o.parameters["dsea.d0"] = 1.5;
+  SteerWorkspace<kDynamic> ws;
+  SteerResult<kDynamic> res;
+  MakeSteeringLaw<kDynamic>(o)->Compute(ArrayModel<kDynamic>(MakePyramid(4, kPaperSkew)),
+                                        Deg({-90, 180, 90, 0}), Eigen::Vector3d(-1, 0, 0), 0, &ws,
+                                        &res);
+  for (int i = 0; i < 4; ++i) EXPECT_EQ(j["gimbal_rates"][i].get<double>(), res.rates[i]);
+  EXPECT_NE(j["gimbal_rates"], jd["gimbal_rates"]) << "d0 changed nothing";
+}
 
 TEST(CliSteer, PrintsRatesTorqueAndDiagnostics) {
   const CliRun r =

@@ -81,3 +81,17 @@ def test_solver_backends_report_solver(backend):
         np.radians([10, 55, 45, -10]), [0.3, -0.2, 0.5])
     assert s.diagnostics["solver"]["backend"] == backend
     assert s.diagnostics["solver"]["constraint_residual"] < 1e-8
+
+
+def test_law_parameter_keywords():
+    # A parameter the law declares (docs/steering.md#law-parameters) is a keyword of SteeringLaw
+    # and of from_case; an out-of-range value is the library's ValueError naming it.
+    gamma, u = np.radians([-90, 180, 90, 0]), [-1.0, 0, 0]
+    default = cmglab.SteeringLaw("dsea").rates(gamma, u)
+    slower = cmglab.SteeringLaw("dsea", d0=1.5).rates(gamma, u)
+    assert not np.array_equal(default, slower)
+    assert np.array_equal(cmglab.SteeringLaw.from_case("dsea", d0=1.5).rates(gamma, u), slower)
+    with pytest.raises(ValueError, match=r"dsea\.d0 = -1 is outside \[0, inf\]"):
+        cmglab.SteeringLaw("dsea", d0=-1)
+    with pytest.raises(ValueError, match="unknown law option 'd0'"):
+        cmglab.SteeringLaw("pinv", d0=1)
