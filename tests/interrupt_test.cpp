@@ -8,6 +8,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -132,6 +133,9 @@ TEST(Interrupt, OutputIsAlwaysThePreviousOrTheNewCompleteResult) {
     }
     const int sig = signals[i % 3];
     const double at = (i % 2 ? near_end(rng) : anywhere(rng)) * seconds;
+    // What earlier SIGKILLed runs left: a run stopped before it reached its output folder (a
+    // signal in its first milliseconds, likely on a loaded machine) has not yet removed them.
+    const std::vector<std::string> before = f.Leftovers();
     const pid_t pid = Start(f.Args(next, sweep), f.root / "run.log");
     std::this_thread::sleep_for(std::chrono::duration<double>(at));
     ::kill(pid, sig);
@@ -153,7 +157,16 @@ TEST(Interrupt, OutputIsAlwaysThePreviousOrTheNewCompleteResult) {
       // Only SIGKILL may kill it (or SIGINT/SIGTERM before main() installed the handler).
     }
     if (sig != SIGKILL) {
-      ASSERT_TRUE(f.Leftovers().empty()) << what << ": left " << f.Leftovers().front();
+      // Nothing of its own: its staging folder (named by its pid) is gone, and any leftover is
+      // one that was there before it started.
+      for (const auto& l : f.Leftovers()) {
+        const std::string own = "-" + std::to_string(pid);
+        ASSERT_FALSE(l.size() >= own.size() &&
+                     l.compare(l.size() - own.size(), own.size(), own) == 0)
+            << what << ": left its own " << l;
+        ASSERT_NE(std::find(before.begin(), before.end(), l), before.end())
+            << what << ": left " << l;
+      }
     }
     if (now == ref[next]) {
       ++got_new;

@@ -1,8 +1,10 @@
 #include "interrupt.hpp"
 
 #include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cstring>
 #include <set>
 #include <string>
@@ -35,12 +37,20 @@ sigset_t Signals() {
   Registry& r = Reg();
   r.mutex.lock();  // never released: the process ends below
   for (pid_t c : r.children) ::kill(c, SIGTERM);
+  // A child (a plot script) writes into the folder until it is gone: wait for each, at most 2 s
+  // in all (the main thread, which also waits for it, may reap it first: then ECHILD).
+  for (pid_t c : r.children)
+    for (int attempt = 0; attempt < 400; ++attempt) {
+      const pid_t w = ::waitpid(c, nullptr, WNOHANG);
+      if (w == c || (w < 0 && errno == ECHILD)) break;
+      ::usleep(5000);
+    }
   size_t removed = 0;
   for (const auto& p : r.paths) {
     // A worker thread may still be writing into the folder (remove_all then fails on a file it
     // has just created): retry until it is gone, giving the writer 5 ms between attempts (at most
-    // 0.5 s; a loaded machine made 20 back-to-back attempts too few).
-    for (int attempt = 0; attempt < 100; ++attempt) {
+    // 2 s; on a loaded machine 20 back-to-back attempts, and once 0.5 s, were too few).
+    for (int attempt = 0; attempt < 400; ++attempt) {
       std::error_code ec;
       std::filesystem::remove_all(p, ec);
       if (!std::filesystem::exists(p, ec)) break;
