@@ -21,7 +21,7 @@
 // ‖u‖ < u_min or no anti-saturated gimbal (or more than 16: the search is 2^m) has γ̇_s = 0 and
 // resets them.
 #include <Eigen/Eigenvalues>
-#include <Eigen/LU>
+#include <array>
 #include <cmath>
 
 #include "laws_internal.hpp"
@@ -55,10 +55,11 @@ VecN<N> PerturbationRates(const DseaParams& p, const Kinematics<N>& k, const Mat
   const int n = static_cast<int>(k.F.cols());
   VecN<N> none = VecN<N>::Zero(n);
   const double un = u.norm();
-  std::vector<int> anti;
+  std::array<int, 16> anti;  // no allocation per step
+  int m = 0;
   for (int i = 0; i < n; ++i)
-    if (k.H.col(i).dot(u) < 0) anti.push_back(i);
-  if (!(un >= p.u_min) || anti.empty() || anti.size() > 16) {
+    if (k.H.col(i).dot(u) < 0 && m++ < 16) anti[m - 1] = i;
+  if (!(un >= p.u_min) || m == 0 || m > 16) {
     st->theta.setZero();
     st->previous.setZero();
     return none;
@@ -75,7 +76,8 @@ VecN<N> PerturbationRates(const DseaParams& p, const Kinematics<N>& k, const Mat
       p.d0 * std::pow(un / p.u_max, p.zeta) / (un * un * un + std::pow(p.u_min, 3));
   VecN<N> mag = none, ra_mag = none;
   Mat3N<N> ra_f = Mat3N<N>::Zero(3, n);
-  for (int i : anti) {
+  for (int q = 0; q < m; ++q) {
+    const int i = anti[q];
     const Vec3 g = k.H.col(i).cross(k.F.col(i));  // gimbal axis g = h × f (f = g × h)
     const Vec3 b = g.cross(u);
     const double hu = k.H.col(i).dot(u), gu = g.dot(u);
@@ -85,7 +87,6 @@ VecN<N> PerturbationRates(const DseaParams& p, const Kinematics<N>& k, const Mat
     ra_mag[i] = scale * un * (un * un - gu * gu);
   }
   auto cost = [&](const VecN<N>& theta) { return (ra_f * theta.cwiseProduct(ra_mag)).norm(); };
-  const int m = static_cast<int>(anti.size());
   VecN<N> best = none, theta = none;
   double best_cost = std::numeric_limits<double>::infinity();
   for (long code = 0; code < (1L << m); ++code) {
@@ -129,15 +130,14 @@ class DseaLaw final : public SteeringLaw<N> {
         p_.sigma_min * p_.sigma_min * std::exp(p_.eta * (p_.sigma_min * p_.sigma_min - s2[0]));
     out->diagnostics.sr_lambda = alpha;
     const VecN<N> s = PerturbationRates<N>(p_, k, U, s2, u, st);
-    const Mat3 M = k.A + alpha * U.col(0) * U.col(0).transpose();
-    Eigen::FullPivLU<Mat3> lu(M);
-    if (!lu.isInvertible()) {
+    Vec3 x;
+    if (!SolveSymmetric3(k.A + alpha * U.col(0) * U.col(0).transpose(), u - k.F * s, &x)) {
       out->rates = PseudoInverseRates<N>(k.F, u);
       out->diagnostics.fallback = true;
       return false;
     }
     // F° (u − F γ̇_s) + γ̇_s = F° u + (I − F° F) γ̇_s
-    out->rates.noalias() = k.F.transpose() * lu.solve(u - k.F * s);
+    out->rates.noalias() = k.F.transpose() * x;
     out->rates += s;
     return false;
   }

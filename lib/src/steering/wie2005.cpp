@@ -11,7 +11,7 @@
 // W = I and no off-diagonals it is gsr. λ0, μ and the dither are the shared SR-family options of
 // LawOptions (lambda0, mu, dither_*), the weights w_i the diagonal of LawOptions::W (identity when
 // W is empty).
-#include <Eigen/LU>
+#include <Eigen/LU>  // determinant
 #include <cmath>
 
 #include "laws_internal.hpp"
@@ -36,9 +36,7 @@ struct Wie2005Rule {
     for (int i = 0; i < n; ++i) W(i, i) = o.W.size() > 0 ? o.W(i, i) : 1.0;
     const Mat3N<N> FW = k.F * W;  // F W (W symmetric: W Fᵀ = (F W)ᵀ)
     Vec3 x;
-    const Mat3 M = FW * k.F.transpose() + V;
-    Eigen::FullPivLU<Mat3> lu(M);
-    if (lu.isInvertible() && (x = lu.solve(u)).allFinite()) {
+    if (SolveSymmetric3(FW * k.F.transpose() + V, u, &x)) {
       out->rates.noalias() = FW.transpose() * x;
     } else {
       out->rates = PseudoInverseRates<N>(k.F, u);
