@@ -265,6 +265,85 @@ TEST(ScenarioScore, HandMadeSeries) {
   EXPECT_FALSE(ScoreScenario(MakePyramid(4, kDefaultSkew), r, 0.1, {}).trapped);
 }
 
+// A run of constant u = 0.95·axis from γ = 0 on the pyramid with β = acos 0.6 (its envelope
+// radius along x, y and z is 2 + 2 cos β = 4 sin β = 3.2: Σ_i |g_i × d| at the symmetric
+// minimiser), rows every 0.01 s for 6 s, the torque produced exactly until `lost_from` and not at
+// all after it. 0.95 keeps the thresholds away from row boundaries: the commanded momentum after
+// row k, 0.0095 (k + 1), first exceeds 0.9 × 3.2 after row 303 and 3.2 after row 336.
+ScenarioResult ConstantTorqueRun(const Vec3& axis, double lost_from) {
+  ScenarioResult r;
+  ScenarioSeries& s = r.series;
+  TorqueRunResult& detail = r.detail.emplace<TorqueRunResult>();
+  s.n = 4;
+  for (int k = 0; k < 600; ++k) {
+    const double t = 0.01 * k;
+    s.t.push_back(t);
+    s.u_norm.push_back(0.95);
+    s.torque_error.push_back(t >= lost_from - 1e-9 ? 1.0 : 0.0);
+    s.sigma3.push_back(0.5);
+    s.max_abs_rate.push_back(1.0);
+    s.rate_limited.push_back(0);
+    for (int i = 0; i < 4; ++i) s.gamma.push_back(0.0);
+    detail.samples.push_back(
+        {t, Eigen::VectorXd::Zero(4), Eigen::VectorXd::Zero(4), 0.95 * axis, 0, 1, 0, 0, 1});
+  }
+  r.summary.horizon = 6.0;
+  return r;
+}
+
+// The commanded momentum after row k is 0.0095 (k + 1)·axis: its ratio to the envelope is
+// 0.0095 (k + 1) / 3.2 along each axis.
+TEST(ScenarioScore, CommandedMomentumRatioAlongTheAxes) {
+  const Array pyr = MakePyramid(4, std::acos(0.6));
+  for (const Vec3& axis : {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()}) {
+    const std::vector<double> ratio = CommandedMomentumRatio(pyr, ConstantTorqueRun(axis, 9), 0.01);
+    ASSERT_EQ(ratio.size(), 600u);
+    for (size_t k : {0u, 100u, 319u, 599u})
+      EXPECT_NEAR(ratio[k], (k + 1) * 0.0095 / 3.2, 1e-9)
+          << "row " << k << " axis " << axis.transpose();
+  }
+  // The feedback plants are not judged: no ratio.
+  ScenarioResult rate_loop = ConstantTorqueRun(Vec3::UnitX(), 9);
+  rate_loop.detail = SpacecraftRunResult{};
+  EXPECT_TRUE(CommandedMomentumRatio(pyr, rate_loop, 0.01).empty());
+  ScenarioResult attitude = ConstantTorqueRun(Vec3::UnitX(), 9);
+  attitude.detail = AttitudeRunResult{};
+  EXPECT_TRUE(CommandedMomentumRatio(pyr, attitude, 0.01).empty());
+}
+
+// Torque lost only once the commanded momentum is beyond the envelope (3.2 h along x, passed
+// after row 336, t = 3.36 s) is saturation, not a trap; lost from 2.0 s it is a trap of 1.36 s.
+TEST(ScenarioScore, SaturationIsNotATrap) {
+  const Array pyr = MakePyramid(4, std::acos(0.6));
+  const ScenarioScore at_envelope =
+      ScoreScenario(pyr, ConstantTorqueRun(Vec3::UnitX(), 3.36), 0.01, {});
+  EXPECT_FALSE(at_envelope.trapped);
+  EXPECT_EQ(at_envelope.trapped_time, 0);
+  EXPECT_EQ(at_envelope.lost_time, 0);
+  EXPECT_NEAR(at_envelope.saturated_time, 2.64, 1e-9);  // rows 336…599
+  EXPECT_NEAR(at_envelope.saturation_onset, 3.36, 1e-9);
+  EXPECT_NEAR(at_envelope.near_envelope_time, 3.03, 1e-9);
+  EXPECT_EQ(at_envelope.max_torque_error_inside, 0);
+  EXPECT_EQ(at_envelope.min_sigma3_inside, 0.5);
+
+  const ScenarioScore early = ScoreScenario(pyr, ConstantTorqueRun(Vec3::UnitX(), 2.0), 0.01, {});
+  EXPECT_TRUE(early.trapped);
+  EXPECT_NEAR(early.trapped_time, 1.36, 1e-9);  // rows 200…335
+  EXPECT_NEAR(early.lost_time, 1.36, 1e-9);
+  EXPECT_NEAR(early.saturated_time, 2.64, 1e-9);
+  EXPECT_EQ(early.max_torque_error_inside, 1.0);
+  EXPECT_NEAR(early.rms_torque_error_inside, std::sqrt(103.0 / 303), 1e-12);  // rows 200…302
+
+  // A feedback plant (here the rate loop) is not judged: every loss counts, as before.
+  ScenarioResult rate_loop = ConstantTorqueRun(Vec3::UnitX(), 3.36);
+  rate_loop.detail = SpacecraftRunResult{};
+  const ScenarioScore unknown = ScoreScenario(pyr, rate_loop, 0.01, {});
+  EXPECT_TRUE(unknown.trapped);
+  EXPECT_NEAR(unknown.trapped_time, 2.64, 1e-9);
+  EXPECT_EQ(unknown.saturated_time, -1);
+  EXPECT_EQ(unknown.max_torque_error_inside, -1);
+}
+
 TEST(Scenario, IntegratorNamesRoundTrip) {
   for (Integrator i : {Integrator::kExplicitEuler, Integrator::kRK4})
     EXPECT_EQ(IntegratorFromString(ToString(i)), i);

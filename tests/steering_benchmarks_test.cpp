@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <numbers>
 #include <vector>
 
@@ -84,7 +85,12 @@ TEST(SteeringBenchmarks, ConstXPinvReachesTheEllipticStateAndStalls) {
   ASSERT_LT(first_miss, tr.series.t.size());
   EXPECT_NEAR(tr.series.t[first_miss], 1.2, 0.05);
   EXPECT_TRUE(r.trapped);
-  EXPECT_GT(r.trapped_time, 4.5);  // from ≈ 1.2 s to the end at 6 s
+  // Lost from ≈ 1.28 s to the end at 6 s: trapped until the commanded momentum t·x reaches the
+  // envelope along x, 2 + 2 cos β = 3.2 h (after the row at 3.199 s), saturated after it.
+  EXPECT_NEAR(r.trapped_time, 3.2 - tr.series.t[first_miss], 2e-3);
+  EXPECT_NEAR(r.lost_time, r.trapped_time, 1e-12);
+  EXPECT_NEAR(r.saturation_onset, 3.2, 1.5e-3);
+  EXPECT_NEAR(r.saturated_time, 6.0 - 3.2, 2e-3);
   EXPECT_LT(r.escape_time, 0);
   // The state it stalls in is the elliptic singularity of the classifier.
   const auto info = ClassifySingularity(c.array, r.final_gamma, {1e-9, 1e-8, 1.0});
@@ -206,6 +212,115 @@ TEST(SteeringBenchmarks, QuaternionFeedbackGainsAndSlewLimit) {
   // The short way round: q and −q give the same torque.
   const Eigen::Quaterniond mq(-q.w(), -q.x(), -q.y(), -q.z());
   EXPECT_NEAR((plain.Torque(mq, w, I, Vec3::Zero()) - tau).norm(), 0, 1e-9);
+}
+
+// Wie, Heiberg & Bailey 2002's saturated PID (FeedbackForm::kWie2002): without limits or integral
+// action it is WWA 1989's law; at rest with a large error each axis asks for the rate
+// min(√(4 a_i |e_i|), ω̄) (τ_i = −J_ii c · that rate); the integral enters inside the saturation.
+TEST(SteeringBenchmarks, QuaternionFeedbackWie2002Form) {
+  const Mat3 J = Vec3(21400, 20100, 5000).asDiagonal();
+  const Eigen::Quaterniond I = Eigen::Quaterniond::Identity();
+  const Eigen::Quaterniond q(Eigen::AngleAxisd(0.5, Vec3(1, 2, -0.5).normalized()));
+  const Vec3 w(0.01, -0.02, 0.005);
+  QuaternionFeedbackOptions o;
+  o.omega_n = 3;
+  o.zeta = 0.9;
+  const Vec3 wwa = QuaternionFeedback(J, o).Torque(q, w, I, Vec3::Zero());
+  o.form = FeedbackForm::kWie2002;
+  EXPECT_NEAR((QuaternionFeedback(J, o).Torque(q, w, I, Vec3::Zero()) - wwa).norm(), 0,
+              1e-9 * wwa.norm());
+  // Limits, at rest: every axis saturated (the unsaturated rates (2k/c)|e_i| ≈ 0.25–0.5 rad/s
+  // exceed both limits).
+  o.integral_time = 10;
+  o.slew_rate_limit = 0.1;
+  o.axis_accel = Vec3(0.0187, 0.0199, 0.08);
+  const QuaternionFeedback lim(J, o);
+  const double c = 2 * 0.9 * 3 + 0.1;
+  const Vec3 e = AttitudeErrorVector(q, I);
+  const Vec3 tau = lim.Torque(q, Vec3::Zero(), I, Vec3::Zero());
+  for (int i = 0; i < 3; ++i) {
+    const double rate = std::min(std::sqrt(4 * o.axis_accel[i] * std::abs(e[i])), 0.1);
+    EXPECT_NEAR(tau[i], -J(i, i) * c * rate * (e[i] > 0 ? 1 : -1), 1e-9 * J(i, i)) << "axis " << i;
+  }
+  // A small error with a large integral: the saturation bounds e + ∫e/T, not e alone.
+  const Eigen::Quaterniond small(Eigen::AngleAxisd(1e-4, Vec3::UnitX()));
+  const Vec3 big_integral(20, 0, 0);
+  const Vec3 t_int = lim.Torque(small, Vec3::Zero(), I, big_integral);
+  const double e0 = AttitudeErrorVector(small, I)[0];
+  EXPECT_NEAR(t_int[0], -J(0, 0) * c * std::sqrt(4 * 0.0187 * e0), 1e-9 * J(0, 0));
+  o.form = FeedbackForm::kWWA1989;  // the limiter's accelerations need the wie2002 form
+  EXPECT_THROW(QuaternionFeedback(J, o), std::invalid_argument);
+  EXPECT_THROW(FeedbackFormFromString("wie2001"), std::invalid_argument);
+}
+
+// WBH 2001 with the published gains (experiments/steering_benchmarks.toml, wie2001-case1/-case2:
+// the values below are that file's): GSR leaves the elliptic start (90°, 0, −90°, 0) of case 2
+// and completes the roll within the 12 s, as published; pinv cannot start there. In case 1 (from
+// γ = 0) pinv stalls at an elliptic state and GSR completes the roll.
+bench::CaseSpec Wie2001Case(const Eigen::Vector4d& g0_deg, double dt) {
+  bench::CaseSpec c = RollCase(g0_deg);
+  c.dt = dt;
+  c.duration = 12.0;
+  QuaternionFeedbackOptions& q = c.attitude.control;
+  q.form = FeedbackForm::kWie2002;
+  q.omega_n = 3;
+  q.zeta = 0.9;
+  q.integral_time = 10;
+  q.slew_rate_limit = 10 * kDeg;
+  q.integral_reset_error = 0.01;
+  q.axis_accel = Vec3(400.0 / 21400, 400.0 / 20100, 400.0 / 5000);
+  return c;
+}
+
+TEST(SteeringBenchmarks, Wie2001PublishedCases) {
+  for (const Eigen::Vector4d& g0 : {Eigen::Vector4d(0, 0, 0, 0), Eigen::Vector4d(90, 0, -90, 0)}) {
+    const bench::CaseSpec c = Wie2001Case(g0, 0.001);
+    const bench::ScoreRow gsr = RunScored(c, "gsr");
+    EXPECT_GE(gsr.settling_time, 0) << "case from " << g0.transpose();
+    EXPECT_LT(gsr.final_attitude_error_deg, 0.1) << "case from " << g0.transpose();
+    EXPECT_EQ(gsr.first_singular_type, "elliptic");
+    EXPECT_GE(gsr.escape_time, 0);
+    const bench::ScoreRow pinv = RunScored(c, "pinv");
+    EXPECT_LT(pinv.settling_time, 0) << "case from " << g0.transpose();
+    EXPECT_GT(pinv.final_attitude_error_deg, 5.0) << "case from " << g0.transpose();
+  }
+}
+
+// The recreation of WBH 2001's simulation, run in GNU Octave (tests/reference/wie2001/README.md):
+// its GSR runs of both cases every 0.1 s against cmglab's at its Δt = 1e-4 s. The recreation
+// integrates by explicit Euler and applies step k's rates at step k + 1; cmglab by RK4 with the
+// rates held over the step. Measured differences: attitude error 0.0054° (case 1) and 0.0019°
+// (case 2), gimbal angles 4.3e-3 and 8.2e-4 rad; the bounds are twice those. ζ = 0.88 instead of
+// 0.9 already fails both cases (0.014° and 0.015 rad in case 1).
+TEST(SteeringBenchmarks, Wie2001MatchesTheRecreation) {
+  const std::filesystem::path dir =
+      std::filesystem::path(CMGLAB_TEST_SOURCE_DIR) / "tests" / "reference" / "wie2001";
+  const struct {
+    const char* file;
+    Eigen::Vector4d g0;
+    double att_bound, gamma_bound;
+  } cases[] = {{"gsr_case1.csv", Eigen::Vector4d(0, 0, 0, 0), 0.011, 8.6e-3},
+               {"gsr_case2.csv", Eigen::Vector4d(90, 0, -90, 0), 0.004, 1.7e-3}};
+  for (const auto& k : cases) {
+    const Csv ref = ReadCsv(dir / k.file);
+    ASSERT_EQ(ref.rows.size(), 121u) << k.file;
+    bench::Trace tr;
+    RunScored(Wie2001Case(k.g0, 1e-4), "gsr", &tr);
+    double att = 0, gamma = 0;
+    for (size_t r = 0; r < ref.rows.size(); ++r) {
+      // The last row is t = 12 s, after the last step: the series' last row is one step before.
+      const size_t i = std::min<size_t>(std::lround(ref.Num(r, "t") / 1e-4), tr.series.size() - 1);
+      if (i + 1 == tr.series.size()) continue;
+      att = std::max(att,
+                     std::abs(tr.series.attitude_error_deg[i] - ref.Num(r, "attitude_error_deg")));
+      for (int j = 0; j < 4; ++j)
+        gamma = std::max(gamma, std::abs(tr.series.gamma[4 * i + j] -
+                                         ref.Num(r, "delta" + std::to_string(j + 1))));
+    }
+    EXPECT_LT(att, k.att_bound) << k.file;
+    EXPECT_LT(gamma, k.gamma_bound) << k.file;
+    EXPECT_GT(att, 0) << k.file;  // a different integrator: never bit-equal
+  }
 }
 
 TEST(SteeringBenchmarks, InvalidOptionsAreErrors) {

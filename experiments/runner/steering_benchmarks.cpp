@@ -31,6 +31,7 @@ struct BenchSettings {
   std::vector<std::string> skipped;
   std::map<std::string, double> backend_duration;  // horizon cap per back-end (s)
   bench::Scoring scoring;
+  std::vector<std::string> trap_cases;  // [scoring] trap_cases: the trap table's cases
   double quick_duration = 2.0;
   double sample_every = 0.01;
   std::vector<std::string> figure_laws;
@@ -85,6 +86,14 @@ void ReadAttitude(const ConfigTable& t, CaseSpec* c) {
   q.integral_time = t.Number("integral_time", 0.0, Range::NonNegative());
   q.slew_rate_limit = t.Number("slew_rate_limit", 0.0, Range::NonNegative());
   q.cancel_gyroscopic = t.Bool("cancel_gyroscopic", false);
+  try {
+    q.form = FeedbackFormFromString(t.String("feedback", "wwa1989"));
+  } catch (const std::invalid_argument& e) {
+    t.Fail("feedback", e.what());
+  }
+  q.axis_accel = ToVec3(t.Numbers("axis_accel", std::vector<double>{0, 0, 0}, 3));
+  q.integral_reset_error = t.Number("integral_reset_error", 0.0, Range::NonNegative());
+  if (!q.IsValid(&error)) t.Fail(t.Has("axis_accel") ? "axis_accel" : "feedback", error);
 }
 
 CaseSpec ReadCase(const ConfigTable& t, const std::string& name) {
@@ -180,6 +189,13 @@ BenchSettings ReadBench(const Config& cfg, const ExperimentContext& ctx) {
   k.singular_sigma3 = sc.Number("singular_sigma3", k.singular_sigma3, Range::Positive());
   k.escape_sigma3 = sc.Number("escape_sigma3", k.escape_sigma3, Range::Positive());
   if (k.escape_sigma3 < k.singular_sigma3) sc.Fail("escape_sigma3", "must be >= singular_sigma3");
+  k.envelope_fraction =
+      sc.Number("envelope_fraction", k.envelope_fraction, Range{0, 1, true, false});
+  s.trap_cases = sc.Strings("trap_cases", std::vector<std::string>{});
+  for (const auto& name : s.trap_cases)
+    if (std::none_of(s.cases.begin(), s.cases.end(),
+                     [&](const CaseSpec& c) { return c.name == name; }))
+      sc.Fail("trap_cases", "case '" + name + "' is not in case_names");
   const ConfigTable sim = root.Table("simulation");
   s.quick_duration = sim.Number("quick_duration", 2.0, Range::Positive());
   s.sample_every = sim.Number("sample_every", 0.01, Range::Positive());
@@ -224,7 +240,7 @@ void RunFigures(const BenchSettings& s, const StagedDirectory& out, ExperimentRe
 ExperimentReport RunSteeringBenchmarks(const Config& cfg, const ExperimentContext& ctx) {
   const BenchSettings s = ReadBench(cfg, ctx);
   StagedDirectory out(ctx.out_dir, "steering_benchmarks");
-  bench::Scorecard card(s.scoring);
+  bench::Scorecard card(s.scoring, s.trap_cases);
   for (const CaseSpec& c : s.cases) {
     std::vector<ScoreRow> rows;
     for (const auto& [law_name, lo] : s.laws) {

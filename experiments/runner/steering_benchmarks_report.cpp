@@ -49,6 +49,13 @@ std::vector<std::string> ScorecardHeader() {
           "final_attitude_error_deg",
           "momentum_drift",
           "fallback_steps",
+          "lost_time",
+          "saturated_time",
+          "saturation_onset",
+          "near_envelope_time",
+          "max_torque_error_inside",
+          "rms_torque_error_inside",
+          "min_sigma3_inside",
           "final_gamma_deg",
           "wall_ms"};
 }
@@ -61,10 +68,27 @@ std::string FinalGamma(const ScoreRow& r) {
   return fg;
 }
 
+// What a law did about the singular states met before the commanded momentum reached the
+// envelope (docs/benchmarks.md#traps). The envelope is itself singular: meeting it is not counted.
+std::string TrapOutcome(const ScoreRow& r) {
+  const double sat = r.saturation_onset;
+  const bool met = r.first_singular_time >= 0 && (sat < 0 || r.first_singular_time < sat);
+  if (!met) return "avoids";
+  const bool left = r.escape_time >= 0 && (sat < 0 || r.escape_time < sat);
+  if (left) return r.trapped ? "trapped, then escapes" : "escapes";
+  return r.trapped ? "trapped" : "singular, torque kept";
+}
+
+// Times to the ms, other figures to 4 decimals; negative (not known) as empty.
+std::string Seconds(double t) { return t < 0 ? "" : Round(t, 3); }
+std::string Figure(double x) { return x < 0 ? "" : Round(x, 4); }
+
 }  // namespace
 
-Scorecard::Scorecard(const Scoring& scoring)
-    : csv_(ScorecardHeader()),
+Scorecard::Scorecard(const Scoring& scoring, std::vector<std::string> trap_cases)
+    : trap_cases_(std::move(trap_cases)),
+      scoring_(scoring),
+      csv_(ScorecardHeader()),
       cases_csv_({"case", "kind", "array", "beta_deg", "duration", "dt", "rate_limit", "source"}) {
   md_ << "# Steering benchmark suite\n\n"
       << "One row per (case, law). trapped: the torque is not produced (error > "
@@ -99,6 +123,13 @@ void Scorecard::AddRow(const CaseSpec& c, const std::string& law, const ScoreRow
                  att ? Num(r.final_attitude_error_deg) : "",
                  att ? Num(r.momentum_drift) : "",
                  std::to_string(r.fallback_steps),
+                 Num(r.lost_time),
+                 Num(r.saturated_time, true),
+                 Num(r.saturation_onset, true),
+                 Num(r.near_envelope_time, true),
+                 Num(r.max_torque_error_inside, true),
+                 Num(r.rms_torque_error_inside, true),
+                 Num(r.min_sigma3_inside, true),
                  fg,
                  Round(1e3 * r.seconds, 1)});
   md_rows_.push_back({law, r.trapped ? "**1**" : "0",
@@ -108,6 +139,8 @@ void Scorecard::AddRow(const CaseSpec& c, const std::string& law, const ScoreRow
                       Round(r.max_rate, 3), r.rate_limit_hit ? "1" : "0",
                       att && r.settling_time >= 0 ? Round(r.settling_time, 2) : "",
                       att ? Round(r.peak_attitude_error_deg, 2) : "", Round(r.horizon, 3), fg});
+  if (std::find(trap_cases_.begin(), trap_cases_.end(), c.name) != trap_cases_.end())
+    trap_rows_[c.name].push_back({law, r, c.dt});
 }
 
 void Scorecard::EndCase(const CaseSpec& c, const std::string& verdict) {
@@ -125,8 +158,48 @@ void Scorecard::EndCase(const CaseSpec& c, const std::string& verdict) {
   md_rows_.clear();
 }
 
+void Scorecard::WriteTrapTable() {
+  md_ << "\n## Traps\n\nThe constant-torque cases that lead laws into singular states. "
+      << "outcome, for the singular states met before the commanded momentum H(gamma_0) + "
+      << "integral of u reaches the momentum envelope along its direction: avoids (none met), "
+      << "escapes (sigma3 back above " << scoring_.escape_sigma3 << "), trapped (the torque not "
+      << "produced for longer than " << scoring_.trap_time << " s inside the envelope). trapped "
+      << "(s): the longest such span; lost (s): all torque lost inside the envelope; saturated "
+      << "(s): torque lost beyond it, which no law avoids. The last three figures are taken "
+      << "until the commanded momentum first reaches " << 100 * scoring_.envelope_fraction
+      << " % of the envelope. us/step: wall time per step on the machine that ran it (not "
+      << "reproducible). Definitions: docs/benchmarks.md#traps.\n";
+  for (const std::string& name : trap_cases_) {
+    const auto it = trap_rows_.find(name);
+    if (it == trap_rows_.end() || it->second.empty()) continue;
+    const ScoreRow& first = it->second.front().score;
+    md_ << "\n### " << name << "\n\nThe commanded momentum reaches "
+        << 100 * scoring_.envelope_fraction << " % of the envelope at "
+        << (first.near_envelope_time < 0 ? "never" : Round(first.near_envelope_time, 3) + " s")
+        << " and the envelope at "
+        << (first.saturation_onset < 0 ? "never" : Round(first.saturation_onset, 3) + " s")
+        << ".\n\n";
+    std::vector<std::vector<std::string>> rows;
+    for (const TrapRow& t : it->second) {
+      const ScoreRow& r = t.score;
+      const double steps = std::max(1.0, std::round(r.horizon / t.dt));
+      rows.push_back({t.law, TrapOutcome(r), Seconds(r.first_singular_time), r.first_singular_type,
+                      Seconds(r.escape_time), Round(r.trapped_time, 3), Round(r.lost_time, 3),
+                      Seconds(r.saturated_time), Figure(r.max_torque_error_inside),
+                      Figure(r.rms_torque_error_inside), Figure(r.min_sigma3_inside),
+                      Round(1e6 * r.seconds / steps, 2)});
+    }
+    const std::string pct = FormatNumber(100 * scoring_.envelope_fraction) + " %";
+    md_ << MarkdownTable({"law", "outcome", "first singular (s)", "type", "escape (s)",
+                          "trapped (s)", "lost (s)", "saturated (s)", "max err to " + pct,
+                          "rms err to " + pct, "min sigma3 to " + pct, "us/step"},
+                         rows);
+  }
+}
+
 void Scorecard::EndSuite(const std::vector<std::string>& skipped,
                          const std::map<std::string, double>& backend_duration) {
+  if (!trap_cases_.empty()) WriteTrapTable();
   if (!skipped.empty()) {
     md_ << "\nSkipped laws:\n";
     for (const auto& k : skipped) md_ << "- " << k << "\n";

@@ -16,19 +16,31 @@ namespace cmglab::bench {
 
 class Scorecard {
  public:
-  // The CSV headers and the introduction of scorecard.md (thresholds of `scoring`).
-  explicit Scorecard(const Scoring& scoring);
+  // The CSV headers and the introduction of scorecard.md (thresholds of `scoring`). The cases of
+  // `trap_cases` get the trap table (EndSuite).
+  Scorecard(const Scoring& scoring, std::vector<std::string> trap_cases);
   // The row of (c, law) in scorecard.csv and in the markdown table of case c.
   void AddRow(const CaseSpec& c, const std::string& law, const ScoreRow& r);
   // Ends case c: its cases.csv row, its scorecard.md section (verdict and table).
   void EndCase(const CaseSpec& c, const std::string& verdict);
-  // The closing notes of scorecard.md: skipped laws, horizon caps per back-end.
+  // The closing parts of scorecard.md: the trap table (docs/benchmarks.md#traps), skipped laws,
+  // horizon caps per back-end.
   void EndSuite(const std::vector<std::string>& skipped,
                 const std::map<std::string, double>& backend_duration);
   // Writes scorecard.csv, scorecard.md, cases.csv and verdicts.txt.
   void Write(const StagedDirectory& out) const;
 
  private:
+  struct TrapRow {
+    std::string law;
+    ScoreRow score;
+    double dt;
+  };
+  void WriteTrapTable();
+
+  std::vector<std::string> trap_cases_;
+  Scoring scoring_;
+  std::map<std::string, std::vector<TrapRow>> trap_rows_;  // by case
   CsvWriter csv_, cases_csv_;
   std::ostringstream md_;
   std::vector<std::vector<std::string>> md_rows_;  // of the current case

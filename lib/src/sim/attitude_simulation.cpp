@@ -186,6 +186,18 @@ bool LimitRates(const AttitudeRunOptions& o, VecN<N>* rates) {
   return limited;
 }
 
+// The controller's integral of e (forward Euler, the flight computer's integrator), reset once
+// when the error first falls below integral_reset_error (FeedbackForm::kWie2002).
+void AdvanceIntegral(const AttitudeRunOptions& o, const Vec3& e, Vec3* integral, bool* reset) {
+  if (!(o.control.integral_time > 0)) return;
+  if (!*reset && o.control.integral_reset_error > 0 &&
+      e.cwiseAbs().maxCoeff() < o.control.integral_reset_error) {
+    integral->setZero();
+    *reset = true;
+  }
+  *integral += o.dt * e;
+}
+
 // The row of step k (the values at t_k and the rates applied over the step), but its torque error
 // and limit flag (known after the step).
 template <int N>
@@ -226,6 +238,7 @@ AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const Spacecraf
   s.x = MakeGimbalPlantState<N>(o.omega0, gamma0);
   VecN<N> rates;
   Vec3 integral = Vec3::Zero();
+  bool integral_reset = false;
   SteerWorkspace<N> ws;
   ws.diagnostics = false;
   SteerResult<N> r;
@@ -256,8 +269,7 @@ AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const Spacecraf
     rates = r.rates;
     const bool limited = LimitRates<N>(o, &rates);
     st.fallback_steps += r.diagnostics.fallback || r.diagnostics.solver.fallback;
-    // The controller's integral of e (forward Euler, the flight computer's integrator).
-    if (o.control.integral_time > 0) integral += o.dt * AttitudeErrorVector(s.q, o.q_target);
+    AdvanceIntegral(o, AttitudeErrorVector(s.q, o.q_target), &integral, &integral_reset);
     if (o.record) RecordRow<N>(t, u, att_deg, drift, s, rates, &ser);
     // 4: RK4 over the step with the command held.
     const int saturated = StepAttitude(model, servo, rates, o.dt, &s, &sub);

@@ -2,10 +2,98 @@
 #include "cmglab/sim/scenario_score.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "cmglab/singularity/classify.hpp"
+#include "cmglab/singularity/surfaces.hpp"
 
 namespace cmglab {
+
+namespace {
+
+// The commands of the rows (3 per row) of the kinematics plant, whose command is a fixed function
+// of time; empty for the others. The attitude plant's command is feedback: a law that cannot
+// deliver it (stuck, or at its rate limit) is asked for more, and the integral of those commands
+// runs past the envelope without any momentum the law could have reached.
+std::vector<double> RowCommands(const ScenarioResult& run) {
+  std::vector<double> u;
+  if (const auto* k = std::get_if<TorqueRunResult>(&run.detail)) {
+    u.reserve(3 * k->samples.size());
+    for (const TorqueSample& s : k->samples) u.insert(u.end(), s.uc.data(), s.uc.data() + 3);
+  }
+  return u;
+}
+
+// A radius inside which no direction's envelope radius lies: for unit w, the support
+// h(w) = Σ|g_i × w| ≥ (Σ|g_i × w|²)^½ = (N − wᵀGGᵀw)^½ ≥ (N − λ_max(GGᵀ))^½, and
+// r(d) = min_{wᵀd = 1} h(w) ≥ min_{|w| = 1} h(w). λ_max is bounded by GGᵀ's largest absolute row
+// sum (Gershgorin).
+double EnvelopeInnerBound(const Array& array) {
+  const Mat3 GGt = array.g() * array.g().transpose();
+  const double lambda_max = GGt.cwiseAbs().rowwise().sum().maxCoeff();
+  return std::sqrt(std::max(0.0, array.size() - lambda_max));
+}
+
+// CommandedMomentumRatio, except that rows with |H_c| < skip_below read 0 (their envelope radius
+// is not computed).
+std::vector<double> Ratios(const Array& array, const ScenarioResult& run, double dt_default,
+                           double skip_below) {
+  const ScenarioSeries& tr = run.series;
+  const std::vector<double> u = RowCommands(run);
+  const size_t rows = tr.size();
+  if (rows == 0 || u.size() != 3 * rows || tr.gamma.size() != rows * tr.n || tr.n != array.size())
+    return {};
+  const double dt = rows > 1 ? tr.t[1] - tr.t[0] : dt_default;
+  Vec3 H = Vec3::Zero();  // H(γ_0) = Σ_i cos γ_i h_i(0) + sin γ_i f_i(0) (eq. 3)
+  for (int i = 0; i < tr.n; ++i)
+    H += std::cos(tr.gamma[i]) * array.h0().col(i) + std::sin(tr.gamma[i]) * array.f0().col(i);
+  std::vector<double> ratio(rows, 0.0);
+  Vec3 last_direction = Vec3::Zero();
+  double last_radius = 0;
+  for (size_t k = 0; k < rows; ++k) {
+    H += dt * Eigen::Map<const Vec3>(&u[3 * k]);
+    const double norm = H.norm();
+    if (!(norm > 0) || !std::isfinite(norm) || norm < skip_below) continue;
+    const Vec3 d = H / norm;
+    if ((d - last_direction).norm() > 1e-12) {
+      last_radius = EnvelopeRadius(array, d).radius;
+      last_direction = d;
+    }
+    ratio[k] = norm / last_radius;
+  }
+  return ratio;
+}
+
+// Row flags of the commanded momentum's ratio to the envelope (CommandedMomentumRatio).
+struct EnvelopeRows {
+  bool known = false;
+  std::vector<char> saturated;  // ratio ≥ 1 − 1e-12
+  size_t near = 0;              // first row with ratio ≥ envelope_fraction (rows: never)
+};
+
+EnvelopeRows ClassifyRows(const Array& array, const ScenarioResult& run, double dt,
+                          double fraction) {
+  EnvelopeRows e;
+  // Below fraction × the inner bound a row is certainly below both thresholds.
+  const std::vector<double> ratio = Ratios(array, run, dt, fraction * EnvelopeInnerBound(array));
+  const size_t rows = run.series.size();
+  e.near = rows;
+  if (ratio.size() != rows || rows == 0) return e;
+  e.known = true;
+  e.saturated.resize(rows);
+  for (size_t k = 0; k < rows; ++k) {
+    e.saturated[k] = ratio[k] >= 1 - 1e-12;
+    if (e.near == rows && ratio[k] >= fraction) e.near = k;
+  }
+  return e;
+}
+
+}  // namespace
+
+std::vector<double> CommandedMomentumRatio(const Array& array, const ScenarioResult& run,
+                                           double dt) {
+  return Ratios(array, run, dt, 0.0);
+}
 
 std::string NearestSingularType(const Array& array, const Eigen::VectorXd& gamma) {
   SingularityOptions o;
@@ -15,6 +103,47 @@ std::string NearestSingularType(const Array& array, const Eigen::VectorXd& gamma
   const SingularityType t = ClassifySingularity(array, gamma, o).type;
   return t == SingularityType::kNonsingular ? "" : ToString(t);
 }
+
+namespace {
+
+// The torque figures of the rows: trapped and lost time (inside the envelope), saturated time,
+// and the "inside" figures before the commanded momentum nears the envelope.
+void ScoreTorque(const ScenarioSeries& tr, const EnvelopeRows& env, double dt,
+                 const ScoringOptions& sc, ScenarioScore* r) {
+  const size_t rows = tr.size();
+  long span = 0, longest = 0, lost = 0, saturated = 0;
+  double sum_squares = 0;
+  for (size_t k = 0; k < rows; ++k) {
+    const bool judged = tr.u_norm[k] > sc.u_floor;
+    const bool missed = judged && tr.torque_error[k] > sc.trap_fraction * tr.u_norm[k];
+    const bool beyond = env.known && env.saturated[k];
+    saturated += missed && beyond;
+    lost += missed && !beyond;
+    span = missed && !beyond ? span + 1 : 0;
+    longest = std::max(longest, span);
+    if (env.known && k < env.near) {
+      r->max_torque_error_inside = std::max(r->max_torque_error_inside, tr.torque_error[k]);
+      r->min_sigma3_inside = k == 0 ? tr.sigma3[k] : std::min(r->min_sigma3_inside, tr.sigma3[k]);
+      sum_squares += tr.torque_error[k] * tr.torque_error[k];
+    }
+  }
+  r->trapped_time = longest * dt;
+  r->trapped = r->trapped_time > sc.trap_time;
+  r->lost_time = lost * dt;
+  if (!env.known) return;
+  r->saturated_time = saturated * dt;
+  r->rms_torque_error_inside = env.near > 0 ? std::sqrt(sum_squares / env.near) : -1;
+  if (env.near == 0) r->max_torque_error_inside = r->min_sigma3_inside = -1;
+  if (env.near < rows) r->near_envelope_time = tr.t[env.near];
+  for (size_t k = 0; k < rows; ++k) {
+    if (env.saturated[k]) {
+      r->saturation_onset = tr.t[k];
+      break;
+    }
+  }
+}
+
+}  // namespace
 
 ScenarioScore ScoreScenario(const Array& array, const ScenarioResult& run, double dt_default,
                             const ScoringOptions& sc) {
@@ -28,15 +157,12 @@ ScenarioScore ScoreScenario(const Array& array, const ScenarioResult& run, doubl
   r.seconds = run.summary.seconds;
   const size_t rows = tr.t.size();
   const double dt = rows > 1 ? tr.t[1] - tr.t[0] : dt_default;
-  // Trapped: the longest run of steps where the torque is not produced.
-  long span = 0, longest = 0, limited = 0;
+  const double fraction = std::clamp(sc.envelope_fraction, 0.0, 1.0);
+  ScoreTorque(tr, ClassifyRows(array, run, dt, fraction), dt, sc, &r);
+  long limited = 0;
   r.min_sigma3 = rows ? tr.sigma3[0] : 0;
   size_t first = rows, min_at = rows;
   for (size_t k = 0; k < rows; ++k) {
-    const bool judged = tr.u_norm[k] > sc.u_floor;
-    const bool missed = judged && tr.torque_error[k] > sc.trap_fraction * tr.u_norm[k];
-    span = missed ? span + 1 : 0;
-    longest = std::max(longest, span);
     limited += tr.rate_limited[k];
     r.max_rate = std::max(r.max_rate, tr.max_abs_rate[k]);
     r.min_sigma3 = std::min(r.min_sigma3, tr.sigma3[k]);
@@ -48,8 +174,6 @@ ScenarioScore ScoreScenario(const Array& array, const ScenarioResult& run, doubl
         min_at = k;  // the deepest point of the first encounter is the one classified
     }
   }
-  r.trapped_time = longest * dt;
-  r.trapped = r.trapped_time > sc.trap_time;
   r.rate_limit_hit = limited > 0;
   r.rate_limited_time = limited * dt;
   if (first < rows) {
