@@ -88,6 +88,29 @@ TEST(ReproduceProcesses, ConcurrentRunIsBitIdenticalToSerial) {
     EXPECT_EQ(a[i].file, f.tomls[i]);
     EXPECT_NE(b[i].log.find("wrote"), std::string::npos) << b[i].log;
   }
+  // Each child's CPU time is counted (the torque-generation run with its Ipopt cases takes tens
+  // of ms), and the processes running at once do not share a count: the sum of the children's CPU
+  // time is at most their summed wall time times the two cores, plus the sampling slack.
+  double cpu = 0, wall = 0;
+  for (const auto& r : b) {
+    EXPECT_GT(r.cpu_seconds, 0.0) << r.file;
+    cpu += r.cpu_seconds;
+    wall += r.seconds;
+  }
+  EXPECT_LT(cpu, 2 * wall + 0.1);
+  // The timing file round-trips into EVALUATION.md's section.
+  cmglab::ReproduceTiming timing;
+  timing.experiments = b;
+  timing.benchmark_pass_s = 12.5;
+  timing.total_s = 40.25;
+  timing.load_at_start = 0.5;
+  EXPECT_NE(cmglab::ReproduceTimingSection(f.root / "none").find("n/a"), std::string::npos);
+  cmglab::WriteReproduceTiming(f.root / "timing", timing);
+  const std::string section = cmglab::ReproduceTimingSection(f.root / "timing");
+  EXPECT_NE(section.find(timing.Table()), std::string::npos) << section;
+  EXPECT_NE(section.find("| tg.toml |"), std::string::npos) << section;
+  EXPECT_NE(section.find("| benchmark pass | 12.5 |"), std::string::npos) << section;
+  EXPECT_NE(section.find("load average 0.5 at"), std::string::npos) << section;
   const auto sa = Snapshot(serial.out_dir), sb = Snapshot(parallel.out_dir);
   EXPECT_GE(sa.size(), 10u);
   ASSERT_EQ(sa.size(), sb.size());

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <sstream>
@@ -132,9 +134,14 @@ Action AddReproduce(CLI::App& app) {
                   (a->jobs > 0 ? std::to_string(a->jobs) : std::string("all")) + " at a time");
     // Each experiment is `cmglab run FILE` in a child process: concurrent, and bit for bit what a
     // serial run writes. The benchmark pass runs afterwards, alone, so its timings are undisturbed.
+    ReproduceTiming timing;
+    double load[1] = {-1};
+    if (::getloadavg(load, 1) == 1) timing.load_at_start = load[0];
+    const auto t0 = std::chrono::steady_clock::now();
     const auto results =
         RunExperimentProcesses(std::filesystem::read_symlink("/proc/self/exe"), files, ctx, a->jobs,
                                [&progress](const ProcessesStatus& st) { progress.Processes(st); });
+    timing.experiments = results;
     for (const ExperimentProcess& r : results) {
       std::istringstream log(r.log);
       for (std::string line; std::getline(log, line);) progress.Line(line);
@@ -145,12 +152,24 @@ Action AddReproduce(CLI::App& app) {
       }
     }
     progress.Step("benchmark pass");
+    const auto bench_start = std::chrono::steady_clock::now();
     BenchmarkPass bench;
     try {
       bench = RunBenchmarkPass(a->quick);
     } catch (const std::exception& e) {
       ++failed;
       progress.Line(std::string("cmglab: error: benchmark pass: ") + e.what());
+    }
+    const auto t1 = std::chrono::steady_clock::now();
+    timing.benchmark_pass_s = std::chrono::duration<double>(t1 - bench_start).count();
+    timing.total_s = std::chrono::duration<double>(t1 - t0).count();
+    if (!a->evaluation_only) {
+      try {
+        WriteReproduceTiming(a->out, timing);
+      } catch (const std::exception& e) {
+        ++failed;
+        progress.Line(std::string("cmglab: error: reproduce_timing.csv: ") + e.what());
+      }
     }
     progress.Step("EVALUATION.md");
     try {
@@ -159,6 +178,10 @@ Action AddReproduce(CLI::App& app) {
     } catch (const std::exception& e) {
       ++failed;
       progress.Line(std::string("cmglab: error: evaluation: ") + e.what());
+    }
+    if (!a->evaluation_only) {
+      std::istringstream table(timing.Table());
+      for (std::string line; std::getline(table, line);) progress.Line(line);
     }
     progress.Line("cmglab: reproduce: " + std::to_string(files.size() + 2 - failed) + " of " +
                   std::to_string(files.size() + 2) + " steps succeeded (" +

@@ -12,6 +12,7 @@
 #include "cmglab/steering/law.hpp"
 #include "evaluation_inputs.hpp"
 #include "output.hpp"
+#include "reproduce.hpp"
 #include "steering_benchmarks.hpp"
 
 namespace cmglab {
@@ -363,6 +364,7 @@ void WriteEvaluation(const std::filesystem::path& dir, const std::filesystem::pa
         "torque_generation/summary.md and spacecraft_control/summary.md; lee without -exact uses "
         "the paper's Hessian approximation.\n";
   md << "\n" << bench::EvaluationSection(dir, &csv);
+  md << "\n" << ReproduceTimingSection(dir);
   std::filesystem::create_directories(dir);
   WriteAtomically(dir / "EVALUATION.md", md.str());
   WriteAtomically(dir / "evaluation.csv", csv.text());

@@ -1,12 +1,14 @@
 #include "reproduce.hpp"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -14,6 +16,7 @@
 #include <thread>
 
 #include "interrupt.hpp"
+#include "output.hpp"
 
 namespace cmglab {
 namespace {
@@ -109,8 +112,9 @@ std::vector<ExperimentProcess> RunExperimentProcesses(
     }
     if (running.empty()) continue;
     int status = 0;
+    struct rusage usage {};
     // Polled, so that the observer gets its ticks while the children run.
-    const pid_t exited = ::waitpid(-1, &status, observe ? WNOHANG : 0);
+    const pid_t exited = ::wait4(-1, &status, observe ? WNOHANG : 0, &usage);
     if (exited == 0) {
       std::this_thread::sleep_for(std::chrono::milliseconds(100));
       if (Seconds(last_report, Clock::now()) >= 1.0) {
@@ -121,7 +125,7 @@ std::vector<ExperimentProcess> RunExperimentProcesses(
     }
     if (exited < 0) {
       if (errno == EINTR) continue;
-      throw std::runtime_error("reproduce: waitpid failed");
+      throw std::runtime_error("reproduce: wait4 failed");
     }
     const auto it = running.find(exited);
     if (it == running.end()) continue;  // not one of ours (a plot script is waited for elsewhere)
@@ -136,6 +140,8 @@ std::vector<ExperimentProcess> RunExperimentProcesses(
     r.exit_status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
     r.log = ReadAndRemove(c.log);
     r.seconds = Seconds(c.start, Clock::now());
+    r.cpu_seconds = usage.ru_utime.tv_sec + 1e-6 * usage.ru_utime.tv_usec + usage.ru_stime.tv_sec +
+                    1e-6 * usage.ru_stime.tv_usec;
     ++done;
     if (observe) {
       ProcessesStatus st = Status(out, done, running, start);
@@ -145,6 +151,73 @@ std::vector<ExperimentProcess> RunExperimentProcesses(
     }
   }
   return out;
+}
+
+}  // namespace cmglab
+
+namespace cmglab {
+
+namespace {
+std::string OneDecimal(double x) { return FormatNumber(std::round(x * 10) / 10); }
+}  // namespace
+
+std::string ReproduceTiming::Table() const {
+  std::vector<std::vector<std::string>> rows;
+  double cpu = 0;
+  for (const ExperimentProcess& e : experiments) {
+    rows.push_back({e.file.filename().string(), OneDecimal(e.seconds), OneDecimal(e.cpu_seconds)});
+    cpu += e.cpu_seconds;
+  }
+  rows.push_back({"benchmark pass", OneDecimal(benchmark_pass_s), ""});
+  rows.push_back({"total", OneDecimal(total_s), OneDecimal(cpu)});
+  return MarkdownTable({"step", "wall (s)", "CPU (s)"}, rows);
+}
+
+void WriteReproduceTiming(const std::filesystem::path& dir, const ReproduceTiming& t) {
+  CsvWriter csv({"experiment", "wall_s", "cpu_s"});
+  for (const ExperimentProcess& e : t.experiments)
+    csv.RowMixed(
+        {e.file.filename().string(), FormatNumber(e.seconds), FormatNumber(e.cpu_seconds)});
+  csv.RowMixed({"benchmark pass", FormatNumber(t.benchmark_pass_s), ""});
+  csv.RowMixed({"total", FormatNumber(t.total_s), ""});
+  csv.RowMixed({"load_at_start", FormatNumber(t.load_at_start), ""});
+  std::filesystem::create_directories(dir);
+  WriteFileAtomically(dir / "reproduce_timing.csv", csv.text());
+}
+
+std::string ReproduceTimingSection(const std::filesystem::path& dir) {
+  const CsvTable t = ReadCsvTable(dir / "reproduce_timing.csv");
+  std::ostringstream md;
+  md << "## Timing of reproduce\n\n";
+  const int name = t.Column("experiment"), wall = t.Column("wall_s"), cpu = t.Column("cpu_s");
+  if (!t.ok || name < 0 || wall < 0 || cpu < 0) {
+    md << "n/a (reproduce_timing.csv is written by a full `cmglab reproduce`).\n";
+    return md.str();
+  }
+  ReproduceTiming r;
+  for (const auto& row : t.rows) {
+    const double w = ParseCsvNumber(row[wall]).value_or(0);
+    if (row[name] == "benchmark pass") {
+      r.benchmark_pass_s = w;
+    } else if (row[name] == "total") {
+      r.total_s = w;
+    } else if (row[name] == "load_at_start") {
+      r.load_at_start = w;
+    } else {
+      ExperimentProcess e;
+      e.file = row[name];
+      e.seconds = w;
+      e.cpu_seconds = ParseCsvNumber(row[cpu]).value_or(0);
+      r.experiments.push_back(e);
+    }
+  }
+  md << "Wall and CPU time of each step of the last full `cmglab reproduce` (the experiments run "
+        "at once, each in its own process; CPU includes the plot scripts each one ran), on the "
+        "machine that ran it, 1-minute load average "
+     << FormatNumber(std::round(r.load_at_start * 100) / 100)
+     << " at the start. Not reproducible: read as indicative.\n\n"
+     << r.Table();
+  return md.str();
 }
 
 }  // namespace cmglab

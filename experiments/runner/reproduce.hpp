@@ -21,6 +21,9 @@ struct ExperimentProcess {
   int exit_status = -1;  // of `PROGRAM run FILE …`; -1 if it could not start or died of a signal
   std::string log;       // what it wrote on stderr
   double seconds = 0;    // its wall time
+  // CPU time (user + system) of the child and of the processes it waited for (its plot scripts),
+  // from wait4's resource usage.
+  double cpu_seconds = 0;
 };
 
 // What RunExperimentProcesses reports while it runs, for a progress display: after every exit,
@@ -41,5 +44,19 @@ using ProcessesObserver = std::function<void(const ProcessesStatus&)>;
 std::vector<ExperimentProcess> RunExperimentProcesses(
     const std::filesystem::path& program, const std::vector<std::filesystem::path>& files,
     const ExperimentContext& ctx, int jobs, const ProcessesObserver& observe = {});
+
+// The timing of one reproduce: per experiment process its wall and CPU time, the benchmark pass's
+// wall time, the whole wall time and the 1-minute load average when it started. Written as
+// DIR/reproduce_timing.csv (experiment, wall_s, cpu_s; then the rows "benchmark pass", "total"
+// and "load_at_start") for EVALUATION.md's timing section, and printed as a table at the end.
+struct ReproduceTiming {
+  std::vector<ExperimentProcess> experiments;
+  double benchmark_pass_s = 0, total_s = 0, load_at_start = -1;
+  std::string Table() const;  // the Markdown table of the section
+};
+void WriteReproduceTiming(const std::filesystem::path& dir, const ReproduceTiming& t);
+// The "Timing" section of EVALUATION.md from DIR/reproduce_timing.csv; a line saying there is none
+// if the file is missing (reproduce --evaluation-only keeps the last full run's file).
+std::string ReproduceTimingSection(const std::filesystem::path& dir);
 
 }  // namespace cmglab
