@@ -36,6 +36,8 @@ if(CMGLAB_WITH_IPOPT)
   endif()
   cmglab_add_solver_backend(ipopt IPOPT_FOUND "Ipopt was not found by pkg-config"
                             coinor-libipopt-dev PkgConfig::IPOPT)
+  # The generic adapter of formulations (cmglab/steering/formulation.hpp), beside eq. (8)'s.
+  target_sources(cmglab_solver_ipopt PRIVATE ipopt/ipopt_formulation.cpp)
 endif()
 
 if(CMGLAB_WITH_NLOPT)

@@ -27,7 +27,13 @@
 
 namespace cmglab::test {
 
-inline std::vector<std::string> RegisteredLawNames() { return SteeringLawNames(); }
+// A law that needs a solver back-end (takes_backend: mpc) has its own tests (tests/solvers/).
+inline std::vector<std::string> RegisteredLawNames() {
+  std::vector<std::string> v;
+  for (const std::string& law : SteeringLawNames())
+    if (!FindSteeringLaw(law)->takes_backend) v.push_back(law);
+  return v;
+}
 
 inline std::string LawParamName(const ::testing::TestParamInfo<std::string>& info) {
   return Sanitize(info.param);

@@ -171,6 +171,7 @@ void CheckIndices(const ArrayModel<N>& m, const std::vector<State<N>>& states, C
 std::vector<LawOptions> LawVariants() {
   std::vector<LawOptions> v;
   for (const std::string& law : SteeringLawNames()) {
+    if (FindSteeringLaw(law)->takes_backend) continue;  // mpc needs a solver: tests/solvers/
     if (law != "lee") {
       LawOptions o;
       o.law = law;

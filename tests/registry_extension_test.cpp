@@ -95,7 +95,8 @@ struct Registrar {
          false,
          [](const LawOptions& o) { return std::make_unique<TestNullLaw<4>>(o); },
          [](const LawOptions& o) { return std::make_unique<TestNullLaw<kDynamic>>(o); },
-         {{"gain", 1.0, -10.0, 10.0, "rad/s", "null-motion gain k along e_1 (test-only)"}}});
+         {{"gain", 1.0, -10.0, 10.0, "rad/s", "null-motion gain k along e_1 (test-only)"}},
+         false});
   }
 };
 const Registrar registrar;
@@ -240,7 +241,7 @@ TEST(RegistryExtension, RejectsBadRegistrations) {
   d.name = "VZ";
   d.eval_dynamic = nullptr;
   EXPECT_THROW(RegisterIndex(d), std::invalid_argument);
-  SteeringLawDefinition law{"lee", "", false, nullptr, nullptr, {}};
+  SteeringLawDefinition law{"lee", "", false, nullptr, nullptr, {}, false};
   EXPECT_THROW(RegisterSteeringLaw(law), std::invalid_argument);
 }
 

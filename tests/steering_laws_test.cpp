@@ -256,6 +256,7 @@ TEST(AllLaws, FiniteAtExactlySingularStates) {
   for (const auto& g : {Deg({90, 0, -90, 0}), Deg({-90, 0, 90, 0})}) {
     for (const Eigen::Vector3d& u : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(0.3, -0.5, 0.8)}) {
       for (const std::string& law : SteeringLawNames()) {
+        if (FindSteeringLaw(law)->takes_backend) continue;  // mpc: tests/solvers/
         for (IndexId id : kAllIndexIds) {
           for (double th : {0.0, 0.1}) {
             if (law != "lee" && (id != IndexId::kV3 || th > 0)) continue;

@@ -101,6 +101,8 @@ BenchmarkPass RunBenchmarkPass(bool quick) {
   // paper's approximation differs), and every compiled back-end on V1 and V3.
   std::vector<std::string> cases;
   for (const std::string& law : SteeringLawNames()) {
+    if (FindSteeringLaw(law)->takes_backend)
+      continue;  // mpc: a back-end of its own, not timed here
     if (!FindSteeringLaw(law)->uses_index_derivatives) {
       cases.push_back(law);
       continue;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cctype>
 #include <charconv>
+#include <cmath>
 #include <optional>
 #include <sstream>
 #include <stdexcept>
@@ -51,7 +52,8 @@ std::vector<std::string> BackendTokens() {
 }
 
 std::string CaseNameRule() {
-  return "law[-index][-exact|-paper][-th<Th>][-floor][-rl<rate>][-<backend>]; laws: " +
+  return "law[-index][-exact|-paper][-th<Th>][-floor][-rl<rate>][-<backend>], "
+         "mpc[-index]-k<K>-<preview|hold>-<backend>; laws: " +
          JoinNames(SteeringLawNames()) + "; indices: " + JoinNames(IndexNames()) +
          "; back-ends: " + JoinNames(BackendTokens());
 }
@@ -80,6 +82,12 @@ LawOptions ParseCaseName(const std::string& name, const LawOptions& defaults) {
       o.b_eigenvalue_floor = true;
     } else if (t.rfind("rl", 0) == 0) {
       o.rate_limit = ParsePositive(name, t, "rl");
+    } else if (o.law == "mpc" && t.size() > 1 && t[0] == 'k' && std::isdigit(t[1])) {
+      const double k = ParsePositive(name, t, "k");  // mpc-k<K>: the horizon
+      if (k != std::floor(k)) throw std::invalid_argument("case '" + name + "': K must be whole");
+      o.parameters["mpc.K"] = k;
+    } else if (o.law == "mpc" && (t == "preview" || t == "hold")) {
+      o.parameters["mpc.preview"] = t == "preview" ? 1.0 : 0.0;
     } else if (std::find(backends.begin(), backends.end(), t) != backends.end()) {
       o.backend = t;  // MakeSteeringLaw (or the experiment's skip rule) checks it is compiled in
     } else {

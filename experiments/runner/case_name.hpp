@@ -2,6 +2,8 @@
 //
 // Naming rule: law[-index][-exact|-paper][-th<Th>][-floor][-rl<rate>][-<backend>], e.g.
 //   pinv, lee-V3, lee-V2-th0.1, lee-V1-exact, lee-V3-floor, lee-V1-ceres, sr, gsr, sda, lg
+// The receding-horizon law: mpc[-index]-k<K>-<preview|hold>-<backend>, e.g. mpc-k20-preview-ipopt,
+// mpc-V3-k20-hold-ipopt (K → parameter mpc.K, preview/hold → mpc.preview).
 // `lee` defaults to the paper's Hessian mode (as the paper ran it); -exact selects the true one.
 // Parameters not in the name (c, ρ, λ0, …) come from the defaults passed in. Laws, indices and
 // back-ends are looked up in their registries (SteeringLawNames, IndexNames, the back-ends of

@@ -243,7 +243,8 @@ Table BaselinesTable(const Inputs& in, Bests* best) {
           {},
           {}};
   for (const std::string& law : SteeringLawNames()) {
-    if (FindSteeringLaw(law)->uses_index_derivatives) continue;
+    if (FindSteeringLaw(law)->uses_index_derivatives || FindSteeringLaw(law)->takes_backend)
+      continue;
     best->base_err.Offer(law, in.Tg(law, "max_torque_error"));
     Push(&t, law,
          Cells()

@@ -10,6 +10,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ipopt_mutex.hpp"
+
 namespace cmglab::solvers {
 
 namespace {
@@ -138,8 +140,8 @@ Termination FromIpopt(Ipopt::ApplicationReturnStatus status) {
 // Ipopt case on two threads died in MUMPS with "Attempt to DEALLOCATE unallocated 'load_flops'").
 // Every call into Ipopt holds this lock, so Ipopt laws may be used from any number of threads;
 // their solves then run one at a time. A namespace-scope std::mutex is constant-initialised: no
-// guard variable that a thread could wait on.
-std::mutex g_ipopt_mutex;
+// guard variable that a thread could wait on. Defined below, outside this anonymous namespace:
+// the formulation adapter (ipopt_formulation.cpp) takes the same lock.
 
 template <int N>
 class IpoptBackend final : public SolverBackend<N> {
@@ -209,6 +211,8 @@ class IpoptBackend final : public SolverBackend<N> {
 };
 
 }  // namespace
+
+std::mutex g_ipopt_mutex;
 
 CMGLAB_DEFINE_SOLVER_BACKEND(MakeIpoptBackend, IpoptBackend)
 

@@ -20,9 +20,16 @@
 #pragma once
 
 #include "cmglab/solvers/backend_factory.hpp"
+#include "cmglab/steering/formulation.hpp"
 
 namespace cmglab::solvers {
 
 CMGLAB_DECLARE_SOLVER_BACKEND(MakeIpoptBackend)
+
+// The Ipopt solver of any Formulation (ipopt_formulation.cpp): its sparse Jacobian and Hessian of
+// the Lagrangian as the formulation declares them, bounds ±∞ mapped to ±2e19, the same process-wide
+// lock as the eq. (8) adapter. Throws std::invalid_argument for invalid options or an unknown
+// backend option (known: none).
+std::unique_ptr<FormulationSolver> MakeIpoptFormulationSolver(const FormulationSolverOptions& o);
 
 }  // namespace cmglab::solvers

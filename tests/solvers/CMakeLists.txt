@@ -3,5 +3,5 @@
 # instantiates nothing when all three are off). Added by tests/CMakeLists.txt when cmglab_solvers
 # exists. One program, one unity translation unit (cmglab_add_test_program).
 cmglab_add_test_program(solver_tests SOURCES
-  steering_problem_test.cpp solver_law_test.cpp solver_backends_test.cpp
+  steering_problem_test.cpp solver_law_test.cpp solver_backends_test.cpp mpc_test.cpp
   LIBS cmglab_solvers)

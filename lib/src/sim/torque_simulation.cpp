@@ -81,6 +81,7 @@ TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<
   TorqueRunStats& s = res.stats;
   const long steps = std::lround(o.duration / o.dt);
   SteerWorkspace<N> ws;
+  ws.command_preview = torque;  // a law that predicts the command may ask for u(t') (mpc)
   SteerResult<N> r;
   Kinematics<N> next;
   VecN<N> gamma = gamma0;

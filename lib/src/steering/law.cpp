@@ -139,30 +139,48 @@ Laws& TheLaws() {
          false,
          &MakePinvLaw<4>,
          &MakePinvLaw<kDynamic>,
-         {}},
+         {},
+         false},
         {"lee",
          "Lee et al. analytic law, eq. (7)",
          true,
          &MakeLeeLaw<4>,
          &MakeLeeLaw<kDynamic>,
-         {}},
-        {"sr", "singularity-robust inverse", false, &MakeSrLaw<4>, &MakeSrLaw<kDynamic>, {}},
+         {},
+         false},
+        {"sr", "singularity-robust inverse", false, &MakeSrLaw<4>, &MakeSrLaw<kDynamic>, {}, false},
         {"gsr",
          "generalized SR inverse (dither)",
          false,
          &MakeGsrLaw<4>,
          &MakeGsrLaw<kDynamic>,
-         {}},
-        {"sda", "singular direction avoidance", false, &MakeSdaLaw<4>, &MakeSdaLaw<kDynamic>, {}},
-        {"lg", "local-gradient null motion on det", false, &MakeLgLaw<4>, &MakeLgLaw<kDynamic>, {}},
+         {},
+         false},
+        {"sda",
+         "singular direction avoidance",
+         false,
+         &MakeSdaLaw<4>,
+         &MakeSdaLaw<kDynamic>,
+         {},
+         false},
+        {"lg",
+         "local-gradient null motion on det",
+         false,
+         &MakeLgLaw<4>,
+         &MakeLgLaw<kDynamic>,
+         {},
+         false},
         {"dsea", "directional singularity escape and avoidance (Valk et al. 2018)", false,
-         &MakeDseaLaw<4>, &MakeDseaLaw<kDynamic>, DseaParameters()},
+         &MakeDseaLaw<4>, &MakeDseaLaw<kDynamic>, DseaParameters(), false},
         {"wie2005",
          "Wie's singularity escape logic (2005): off-diagonal W and dither",
          false,
          &MakeWie2005Law<4>,
          &MakeWie2005Law<kDynamic>,
-         {}},
+         {},
+         false},
+        {"mpc", "receding-horizon optimisation of the gimbal path (needs a solver back-end)", false,
+         &MakeMpcLaw<4>, &MakeMpcLaw<kDynamic>, MpcParameters(), true},
     };
     return l;
   }();
@@ -303,7 +321,8 @@ std::unique_ptr<SteeringLaw<N>> MakeSteeringLaw(const LawOptions& options) {
   std::string error;
   if (!options.IsValid(&error) || !CheckLawParameters(options, &error))
     throw std::invalid_argument("law '" + options.law + "': " + error);
-  if (options.backend != "analytic") {
+  const SteeringLawDefinition* own = FindSteeringLaw(options.law);
+  if (options.backend != "analytic" && !(own && own->takes_backend)) {
     if (options.law != "lee") {
       throw std::invalid_argument("back-end '" + options.backend +
                                   "' solves eq. (8) for law 'lee' only, not '" + options.law + "'");
@@ -324,7 +343,7 @@ std::unique_ptr<SteeringLaw<N>> MakeSteeringLaw(const LawOptions& options) {
         "back-end '" + options.backend +
         "' is not compiled in (available: " + Join(SteeringBackendNames(), ", ") + ")");
   }
-  if (const SteeringLawDefinition* e = FindSteeringLaw(options.law)) {
+  if (const SteeringLawDefinition* e = own) {
     if constexpr (N == 4)
       return e->make4(options);
     else

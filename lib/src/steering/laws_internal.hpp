@@ -49,6 +49,8 @@ CMGLAB_DECLARE_LAW(MakeSdaLaw)               // sda.cpp
 CMGLAB_DECLARE_LAW(MakeLgLaw)                // lg.cpp
 CMGLAB_DECLARE_LAW(MakeDseaLaw)              // dsea.cpp
 CMGLAB_DECLARE_LAW(MakeWie2005Law)           // wie2005.cpp
+CMGLAB_DECLARE_LAW(MakeMpcLaw)               // mpc_law.cpp
+std::vector<LawParameter> MpcParameters();   // mpc_law.cpp
 std::vector<LawParameter> DseaParameters();  // dsea.cpp
 
 // Solves A x = b for the symmetric 3×3 A; returns false if A is singular to working precision

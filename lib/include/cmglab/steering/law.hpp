@@ -140,6 +140,10 @@ struct SteerWorkspace {
   // State a law keeps between the steps of one run (SolverLaw: warm start, problem, counters),
   // created by the law on first use; law_state.Reset() starts the next step afresh.
   LawStateSlot law_state;
+  // The command the plant will give at a later time t' (u(t')), when the plant knows it (the
+  // kinematics plant sets it from its torque profile); empty otherwise. A law that predicts the
+  // command (mpc with preview) uses it, and holds the current command when it is empty.
+  std::function<Vec3(double)> command_preview;
 };
 
 template <int N>
@@ -200,6 +204,9 @@ struct SteeringLawDefinition {
   std::function<std::unique_ptr<SteeringLaw<4>>(const LawOptions&)> make4;
   std::function<std::unique_ptr<SteeringLaw<kDynamic>>(const LawOptions&)> make_dynamic;
   std::vector<LawParameter> parameters;  // the law's own parameters (none for most laws)
+  // The law solves with the formulation solver LawOptions::backend names (mpc), so a back-end in
+  // its options is its own, not eq. (8)'s for lee.
+  bool takes_backend = false;
 };
 // Appends a law. Throws std::invalid_argument for an empty, non-alphanumeric or duplicate name or
 // a missing factory. Register at static-initialisation time or before starting threads.

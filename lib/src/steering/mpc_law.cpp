@@ -1,0 +1,198 @@
+// The `mpc` law: the receding-horizon formulation (cmglab/steering/mpc.hpp) solved every h
+// seconds by the formulation solver LawOptions::backend names; the first interval's rates are held
+// for h. docs/solvers.md#the-mpc-law.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "cmglab/steering/mpc.hpp"
+#include "cmglab/util.hpp"
+#include "laws_internal.hpp"
+
+namespace cmglab::internal {
+
+std::vector<LawParameter> MpcParameters() {
+  return {
+      {"K", 20, 1, 200, "", "horizon: number of control intervals (an integer)"},
+      {"h", 0.05, 1e-4, 10, "s", "interval length; one solve per interval, its rates held"},
+      {"w_u", 1, 0, 1e6, "", "weight of the torque error |F rates - u|^2 per interval"},
+      {"w_V", 1e-3, 0, 1e6, "", "weight of the index V at the end of each interval"},
+      {"w_r", 1e-4, 0, 1e6, "", "weight of |rates|^2 per interval"},
+      {"rate_max", 2, 1e-6, 1e3, "rad/s", "bound |rate_i| <= rate_max in every interval"},
+      {"preview", 1, 0, 1, "", "1: u_j = the plant's command at t + jh; 0: the current u held"},
+      {"track", 0, 0, 1, "", "1: every step add pinv(F)(u - F rates) to the held rates"},
+      {"max_iter", 100, 1, 10000, "", "solver iteration budget per solve"},
+  };
+}
+
+namespace {
+
+MpcSettings SettingsFrom(const LawOptions& o) {
+  auto v = [&](const char* name) { return LawParameterValue(o, name); };
+  const double K = v("K");
+  if (!(K >= 1) || K != std::floor(K))
+    throw std::invalid_argument("law 'mpc': parameter mpc.K must be an integer >= 1");
+  MpcSettings s;
+  s.horizon = static_cast<int>(K);
+  s.interval = v("h");
+  s.w_torque = v("w_u");
+  s.w_index = v("w_V");
+  s.w_rate = v("w_r");
+  s.rate_max = v("rate_max");
+  if (o.rate_limit > 0) s.rate_max = std::min(s.rate_max, o.rate_limit);
+  s.index = o.index;
+  s.Validate();
+  return s;
+}
+
+template <int N>
+class MpcLaw final : public SteeringLaw<N> {
+ public:
+  explicit MpcLaw(const LawOptions& o) : SteeringLaw<N>(o), settings_(SettingsFrom(o)) {
+    preview_ = LawParameterValue(o, "preview") != 0;
+    track_ = LawParameterValue(o, "track") != 0;
+    solver_options_.max_iterations = static_cast<int>(LawParameterValue(o, "max_iter"));
+    const auto names = FormulationSolverNames();
+    if (std::find(names.begin(), names.end(), o.backend) == names.end())
+      throw std::invalid_argument("law 'mpc' needs a formulation solver back-end; '" + o.backend +
+                                  "' is not one (available: " +
+                                  (names.empty() ? std::string("none") : Join(names, ", ")) + ")");
+  }
+
+ protected:
+  bool Rates(const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const override;
+
+ private:
+  struct State final : LawState {
+    State(const MpcLaw* o, const MpcSettings& s, int n, const std::string& backend,
+          const FormulationSolverOptions& so)
+        : owner(o), formulation(s, n), solver(MakeFormulationSolver(backend, so)) {}
+    const MpcLaw* owner;
+    MpcFormulation formulation;
+    std::unique_ptr<FormulationSolver> solver;
+    Eigen::VectorXd plan;  // the last converged solution x
+    bool have_plan = false;
+    VecN<N> held;  // the rates held until next_solve
+    double last_solve = 0, next_solve = 0;
+    bool started = false;
+    std::vector<Vec3> commands;
+    Eigen::VectorXd start_rates;
+  };
+  State& StateOf(SteerWorkspace<N>* ws) const {
+    auto* st = dynamic_cast<State*>(ws->law_state.get());
+    if (st == nullptr || st->owner != this || st->formulation.n() != ws->index.kin.F.cols()) {
+      ws->law_state.Reset(std::make_unique<State>(this, settings_,
+                                                  static_cast<int>(ws->index.kin.F.cols()),
+                                                  this->options_.backend, solver_options_));
+      st = static_cast<State*>(ws->law_state.get());
+    }
+    return *st;
+  }
+  VecN<N> SafeRates(const Mat3N<N>& F, const Vec3& u) const {
+    VecN<N> r = PseudoInverseRates<N>(F, u);
+    ApplyRateLimit<N>(settings_.rate_max, &r);
+    return r;
+  }
+  void Solve(State& st, const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const;
+  void StartRates(State& st, const Mat3N<N>& F, const Vec3& u, double t) const;
+
+  MpcSettings settings_;
+  bool preview_ = true, track_ = false;
+  FormulationSolverOptions solver_options_;
+};
+
+// The start of a solve: the last plan shifted by the intervals elapsed (its last interval
+// repeated), or the clipped pseudo-inverse rates in every interval.
+template <int N>
+void MpcLaw<N>::StartRates(State& st, const Mat3N<N>& F, const Vec3& u, double t) const {
+  const int K = settings_.horizon, n = static_cast<int>(F.cols());
+  st.start_rates.resize(K * n);
+  if (!st.have_plan) {
+    const VecN<N> r = SafeRates(F, u);
+    for (int j = 0; j < K; ++j) st.start_rates.segment(j * n, n) = r;
+    return;
+  }
+  const int shift =
+      std::max(0, static_cast<int>(std::lround((t - st.last_solve) / settings_.interval)));
+  const MpcFormulation& f = st.formulation;
+  for (int j = 0; j < K; ++j)
+    st.start_rates.segment(j * n, n) = st.plan.segment(f.RateOffset(std::min(j + shift, K - 1)), n);
+}
+
+template <int N>
+void MpcLaw<N>::Solve(State& st, const Vec3& u, double t, SteerWorkspace<N>* ws,
+                      SteerResult<N>* out) const {
+  const Kinematics<N>& kin = ws->index.kin;
+  const int K = settings_.horizon, n = static_cast<int>(kin.F.cols());
+  st.commands.assign(K, u);
+  if (preview_ && ws->command_preview) {
+    for (int j = 1; j < K; ++j) {
+      const Vec3 uj = ws->command_preview(t + j * settings_.interval);
+      if (uj.allFinite()) st.commands[j] = uj;
+    }
+  }
+  StartRates(st, kin.F, u, t);
+  st.formulation.Set(kin.H, kin.F, st.commands, st.start_rates);
+  SolverSummary& s = out->diagnostics.solver;
+  out->diagnostics.solver_used = true;
+  Eigen::VectorXd x;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    s = st.solver->Solve(st.formulation, &x);
+  } catch (...) {
+    s = SolverSummary{};
+    s.termination = Termination::kException;
+  }
+  s.time_us =
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  double objective = std::numeric_limits<double>::quiet_NaN();
+  const bool ok = s.termination == Termination::kConverged &&
+                  x.size() == st.formulation.num_variables() && x.allFinite() &&
+                  st.formulation.Objective(x, &objective, nullptr);
+  st.last_solve = t;
+  st.next_solve = t + settings_.interval;
+  st.started = true;
+  st.have_plan = ok;
+  if (ok) {
+    st.plan = x;
+    st.held = x.segment(st.formulation.RateOffset(0), n);
+    ApplyRateLimit<N>(settings_.rate_max, &st.held);  // bounds met to the solver's tolerance
+    s.objective = objective;
+  } else {
+    s.fallback = true;
+    out->diagnostics.fallback = true;
+  }
+}
+
+template <int N>
+bool MpcLaw<N>::Rates(const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const {
+  State& st = StateOf(ws);
+  const double h = settings_.interval;
+  const bool due = !st.started || t < st.last_solve - 1e-9 * h || t >= st.next_solve - 1e-9 * h;
+  if (due) Solve(st, u, t, ws, out);
+  const Mat3N<N>& F = ws->index.kin.F;
+  if (!st.have_plan) {
+    out->rates = SafeRates(F, u);  // the solve failed: the safe rates until the next solve
+    out->diagnostics.fallback = true;
+  } else {
+    out->rates = st.held;
+    if (track_) out->rates += PseudoInverseRates<N>(F, u - F * st.held);
+    ApplyRateLimit<N>(settings_.rate_max, &out->rates);
+  }
+  if (!out->rates.allFinite()) out->rates = SafeRates(F, u);
+  if (out->diagnostics.solver_used)
+    out->diagnostics.solver.constraint_residual = (F * out->rates - u).norm();
+  return false;
+}
+
+}  // namespace
+
+template <int N>
+std::unique_ptr<SteeringLaw<N>> MakeMpcLaw(const LawOptions& options) {
+  return std::make_unique<MpcLaw<N>>(options);
+}
+CMGLAB_INSTANTIATE_LAW(MakeMpcLaw)
+
+}  // namespace cmglab::internal

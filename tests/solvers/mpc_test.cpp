@@ -1,0 +1,305 @@
+// The receding-horizon formulation (cmglab/steering/mpc.hpp) and the `mpc` law:
+//   - every derivative (gradient, constraint Jacobian, Hessian of the Lagrangian with random
+//     multipliers) against central finite differences, for every registered index;
+//   - the sparsity structures (lower triangle, no duplicates) and bad settings;
+//   - the Ipopt formulation solver on an MPC problem (converged, feasible, within bounds);
+//   - the law through MakeSteeringLaw: one solve per interval, finite rates, preview vs hold;
+//   - DISABLED_ConstTorqueCases: the measurement of docs/solvers.md#the-mpc-law (run with
+//     --gtest_also_run_disabled_tests; CMGLAB_MPC_K, _H, _WV, _WR, _PREVIEW, _TRACK, _INDEX).
+#include "cmglab/steering/mpc.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <random>
+
+#include "cmglab/finite_difference.hpp"
+#include "cmglab/solvers/registry.hpp"
+#include "cmglab/steering/law.hpp"
+#include "test_util.hpp"
+
+namespace cmglab::test {
+namespace {
+
+// An MPC formulation at a random state of the pyramid with random commands, and a random point x
+// (rates inside the bounds, angles on the predicted path plus noise: the constraints need not hold
+// for a derivative check).
+struct Case {
+  MpcFormulation f;
+  Eigen::VectorXd x;
+};
+
+Case RandomCase(std::mt19937_64& rng, IndexId id, int K) {
+  const Array a = MakePyramid(4, kPaperSkew);
+  MpcSettings s;
+  s.horizon = K;
+  s.interval = 0.05;
+  s.w_torque = 1.3;
+  s.w_index = 0.7;
+  s.w_rate = 0.1;
+  s.index = id;
+  Case c{MpcFormulation(s, 4), {}};
+  std::uniform_real_distribution<double> rate(-1.5, 1.5), noise(-0.2, 0.2);
+  for (;;) {
+    const Eigen::VectorXd g = RandomGamma(rng, 4);
+    const RefKinematics k = RotatedKinematics(a, g);
+    if (Svd(k.F).sigma[2] < 0.3) continue;
+    std::vector<Vec3> u(K);
+    for (auto& v : u) v = Vec3(RandomUnit(rng, 3));
+    Eigen::VectorXd r(K * 4);
+    for (int i = 0; i < r.size(); ++i) r[i] = rate(rng);
+    c.f.Set(k.H, k.F, u, r);
+    c.f.StartingPoint(&c.x);
+    for (int k2 = 1; k2 <= K; ++k2)
+      for (int i = 0; i < 4; ++i) c.x[c.f.DeltaOffset(k2) + i] += noise(rng);
+    double v;
+    if (c.f.Objective(c.x, &v, nullptr)) return c;
+  }
+}
+
+double Scaled(const Eigen::MatrixXd& a, const Eigen::MatrixXd& b) {
+  return (a - b).cwiseAbs().maxCoeff() / std::max(1.0, b.cwiseAbs().maxCoeff());
+}
+
+TEST(MpcFormulation, DerivativesMatchFiniteDifferences) {
+  std::mt19937_64 rng(Seed("mpc-derivatives"));
+  for (const IndexInfo& info : AllIndices()) {
+    for (int K : {1, 3}) {
+      Case c = RandomCase(rng, info.id, K);
+      const MpcFormulation& f = c.f;
+      SCOPED_TRACE(std::string(info.name) + " K=" + std::to_string(K));
+      auto value = [&](const Eigen::VectorXd& x) {
+        double v = 0;
+        EXPECT_TRUE(f.Objective(x, &v, nullptr));
+        return v;
+      };
+      auto gradient = [&](const Eigen::VectorXd& x) {
+        double v;
+        Eigen::VectorXd g;
+        EXPECT_TRUE(f.Objective(x, &v, &g));
+        return g;
+      };
+      auto constraints = [&](const Eigen::VectorXd& x) {
+        Eigen::VectorXd g;
+        EXPECT_TRUE(f.Constraints(x, &g));
+        return g;
+      };
+      const Eigen::VectorXd g = gradient(c.x);
+      EXPECT_LE(Scaled(g, CentralGradient(value, c.x, 1e-6)), 1e-6);
+      EXPECT_LE(Scaled(DenseJacobian(f, c.x), CentralJacobian(constraints, c.x, 1e-6)), 1e-8);
+      // The Hessian of the Lagrangian: σ∇²f (the constraints are linear, the multipliers add
+      // nothing) — random σ and λ.
+      std::uniform_real_distribution<double> m(-2, 2);
+      Eigen::VectorXd lambda(f.num_constraints());
+      for (int i = 0; i < lambda.size(); ++i) lambda[i] = m(rng);
+      const double sigma = 0.5 + std::abs(m(rng));
+      const Eigen::MatrixXd H = DenseHessian(f, c.x, sigma, lambda);
+      EXPECT_LE(Scaled(H, sigma * CentralJacobian(gradient, c.x, 1e-5)), 1e-5);
+      EXPECT_LE((H - H.transpose()).cwiseAbs().maxCoeff(), 0.0);
+    }
+  }
+}
+
+TEST(MpcFormulation, StructuresAreLowerTriangularWithoutDuplicates) {
+  std::mt19937_64 rng(Seed("mpc-structure"));
+  Case c = RandomCase(rng, IndexId::kV3, 4);
+  const auto& h = c.f.HessianStructure();
+  std::vector<std::pair<int, int>> seen;
+  for (const auto& e : h) {
+    EXPECT_GE(e.row, e.col);
+    seen.emplace_back(e.row, e.col);
+  }
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end());
+  seen.clear();
+  for (const auto& e : c.f.JacobianStructure()) seen.emplace_back(e.row, e.col);
+  std::sort(seen.begin(), seen.end());
+  EXPECT_EQ(std::adjacent_find(seen.begin(), seen.end()), seen.end());
+  EXPECT_EQ(c.f.JacobianStructure().size(), size_t(4 * (3 * 4 - 1)));
+  EXPECT_TRUE(c.f.LinearConstraints());
+  // The start satisfies the constraints (its δ are integrated from its rates).
+  Eigen::VectorXd x, g;
+  c.f.StartingPoint(&x);
+  ASSERT_TRUE(c.f.Constraints(x, &g));
+  EXPECT_LE(g.cwiseAbs().maxCoeff(), 1e-14);
+}
+
+void ExpectThrowNaming(const std::function<void()>& fn, const std::string& name) {
+  try {
+    fn();
+    ADD_FAILURE() << "no exception for " << name;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+  }
+}
+
+TEST(MpcFormulation, BadSettingsNameTheParameter) {
+  auto with = [](auto change) {
+    return [change] {
+      MpcSettings s;
+      change(s);
+      MpcFormulation f(s, 4);
+    };
+  };
+  ExpectThrowNaming(with([](MpcSettings& s) { s.horizon = 0; }), "horizon K");
+  ExpectThrowNaming(with([](MpcSettings& s) { s.interval = 0; }), "interval h");
+  ExpectThrowNaming(with([](MpcSettings& s) { s.interval = std::nan(""); }), "interval h");
+  ExpectThrowNaming(with([](MpcSettings& s) { s.w_index = std::nan(""); }), "w_V");
+  ExpectThrowNaming(with([](MpcSettings& s) { s.rate_max = -1; }), "rate_max");
+  solvers::RegisterAll();
+  for (const auto& [key, v] : std::vector<std::pair<std::string, double>>{
+           {"mpc.K", 0}, {"mpc.K", 2.5}, {"mpc.h", 0}, {"mpc.h", std::nan("")}}) {
+    LawOptions o;
+    o.law = "mpc";
+    o.backend = "ipopt";
+    o.parameters[key] = v;
+    ExpectThrowNaming([&] { MakeSteeringLaw<4>(o); }, key);
+  }
+  LawOptions o;
+  o.law = "mpc";  // backend "analytic": not a formulation solver
+  ExpectThrowNaming([&] { MakeSteeringLaw<4>(o); }, "formulation solver");
+}
+
+bool HaveIpopt() {
+  solvers::RegisterAll();
+  const auto names = FormulationSolverNames();
+  return std::find(names.begin(), names.end(), "ipopt") != names.end();
+}
+
+TEST(MpcIpopt, SolvesTheFormulation) {
+  if (!HaveIpopt()) GTEST_SKIP() << "Ipopt not compiled in";
+  const Array a = MakePyramid(4, kPaperSkew);
+  const RefKinematics k = RotatedKinematics(a, Deg({10, 20, -30, 40}));
+  MpcSettings s;
+  s.horizon = 10;
+  MpcFormulation f(s, 4);
+  f.Set(k.H, k.F, std::vector<Vec3>(10, Vec3(0.3, -0.2, 0.1)), Eigen::VectorXd::Zero(40));
+  auto solver = MakeFormulationSolver("ipopt", {});
+  Eigen::VectorXd x, g;
+  const SolverSummary r = solver->Solve(f, &x);
+  ASSERT_EQ(r.termination, Termination::kConverged);
+  EXPECT_GT(r.iterations, 0);
+  ASSERT_TRUE(f.Constraints(x, &g));
+  EXPECT_LE(g.cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE(x.tail(40).cwiseAbs().maxCoeff(), s.rate_max * (1 + 1e-8));
+  // The first interval delivers the torque (w_u dominates).
+  EXPECT_LE((k.F * x.segment(f.RateOffset(0), 4) - Vec3(0.3, -0.2, 0.1)).norm(), 1e-2);
+  // A second solve of the same formulation (ReOptimizeTNLP) gives the same answer.
+  Eigen::VectorXd x2;
+  EXPECT_EQ(solver->Solve(f, &x2).termination, Termination::kConverged);
+  EXPECT_LE((x2 - x).cwiseAbs().maxCoeff(), 1e-8);
+}
+
+// One run of the law on a constant command from γ = 0 (the benchmark cases const-x/y/xy), with
+// the kinematics plant's Euler step and torque error (lib/src/sim/torque_simulation.cpp).
+struct RunStats {
+  double max_err = 0, rms_err = 0, min_sigma3 = 1e9;  // until t_end_error
+  double min_sigma3_all = 1e9, max_err_all = 0;
+  int solves = 0, fallbacks = 0;
+  std::vector<double> solve_us, iterations;
+  Eigen::Vector4d final_gamma;
+};
+
+RunStats RunConst(const LawOptions& o, const Vec3& u, double duration, double t_end_error) {
+  const Array a = MakePyramid(4, std::acos(0.6));  // β = 53.13°
+  const ArrayModel<4> model(a);
+  const auto law = MakeSteeringLaw<4>(o);
+  SteerWorkspace<4> ws;
+  ws.command_preview = [u](double) { return u; };
+  SteerResult<4> r;
+  VecN<4> gamma = VecN<4>::Zero();
+  Kinematics<4> next;
+  RunStats st;
+  const double dt = 1e-3;
+  long counted = 0;
+  double sum = 0;
+  for (long k = 0; k < std::lround(duration / dt); ++k) {
+    const double t = k * dt;
+    law->Compute(model, gamma, u, t, &ws, &r);
+    EXPECT_TRUE(r.rates.allFinite());
+    const VecN<4> g1 = gamma + dt * r.rates;
+    ComputeKinematics(model, g1, &next);
+    const double err = (next.F * r.rates - u).norm(), s3 = ws.index_result.singular_values[2];
+    st.max_err_all = std::max(st.max_err_all, err);
+    st.min_sigma3_all = std::min(st.min_sigma3_all, s3);
+    if (t < t_end_error) {
+      st.max_err = std::max(st.max_err, err);
+      st.min_sigma3 = std::min(st.min_sigma3, s3);
+      sum += err * err;
+      ++counted;
+    }
+    if (r.diagnostics.solver_used) {
+      ++st.solves;
+      st.solve_us.push_back(r.diagnostics.solver.time_us);
+      st.iterations.push_back(r.diagnostics.solver.iterations);
+    }
+    st.fallbacks += r.diagnostics.fallback;
+    gamma = g1;
+  }
+  st.rms_err = counted ? std::sqrt(sum / counted) : 0;
+  st.final_gamma = gamma;
+  return st;
+}
+
+LawOptions MpcOptions(double K, double h, bool preview) {
+  LawOptions o;
+  o.law = "mpc";
+  o.backend = "ipopt";
+  o.rate_limit = 2.0;
+  o.parameters = {{"mpc.K", K}, {"mpc.h", h}, {"mpc.preview", preview ? 1.0 : 0.0}};
+  return o;
+}
+
+TEST(MpcLaw, SolvesOncePerIntervalWithFiniteRates) {
+  if (!HaveIpopt()) GTEST_SKIP() << "Ipopt not compiled in";
+  const RunStats st = RunConst(MpcOptions(5, 0.05, true), Vec3(1, 0, 0), 0.5, 0.5);
+  EXPECT_EQ(st.solves, 10);
+  EXPECT_EQ(st.fallbacks, 0);
+  EXPECT_LE(st.max_err, 0.2);
+  EXPECT_GT(st.min_sigma3, 0.1);
+  const RunStats hold = RunConst(MpcOptions(5, 0.05, false), Vec3(1, 0, 0), 0.5, 0.5);
+  EXPECT_EQ(hold.solves, 10);  // constant command: preview and hold agree
+  EXPECT_LE((hold.final_gamma - st.final_gamma).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+double EnvOr(const char* name, double fallback) {
+  const char* v = std::getenv(name);
+  return v ? std::atof(v) : fallback;
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return 0;
+  std::sort(v.begin(), v.end());
+  return v[v.size() / 2];
+}
+
+TEST(MpcLaw, DISABLED_ConstTorqueCases) {
+  if (!HaveIpopt()) GTEST_SKIP() << "Ipopt not compiled in";
+  LawOptions o = MpcOptions(EnvOr("CMGLAB_MPC_K", 20), EnvOr("CMGLAB_MPC_H", 0.05),
+                            EnvOr("CMGLAB_MPC_PREVIEW", 1) != 0);
+  o.parameters["mpc.w_V"] = EnvOr("CMGLAB_MPC_WV", 1e-3);
+  o.parameters["mpc.w_r"] = EnvOr("CMGLAB_MPC_WR", 1e-4);
+  o.parameters["mpc.track"] = EnvOr("CMGLAB_MPC_TRACK", 0);
+  if (const char* id = std::getenv("CMGLAB_MPC_INDEX")) o.index = IndexIdFromString(id);
+  for (const auto& [name, u] :
+       std::vector<std::pair<std::string, Vec3>>{{"const-x", Vec3(1, 0, 0)},
+                                                 {"const-y", Vec3(0, 1, 0)},
+                                                 {"const-xy", Vec3(0.7071, 0.7071, 0)}}) {
+    const RunStats st = RunConst(o, u, EnvOr("CMGLAB_MPC_DURATION", 6.0), 3.2);
+    const double max_us =
+        st.solve_us.empty() ? 0 : *std::max_element(st.solve_us.begin(), st.solve_us.end());
+    std::printf(
+        "%s: until 3.2 s max err %.3g rms err %.3g min sigma3 %.3g | whole run max err %.3g "
+        "min sigma3 %.3g | solves %d fallback steps %d | solve ms median %.2f max %.2f | "
+        "iterations median %.0f max %.0f | final gamma deg %.1f %.1f %.1f %.1f\n",
+        name.c_str(), st.max_err, st.rms_err, st.min_sigma3, st.max_err_all, st.min_sigma3_all,
+        st.solves, st.fallbacks, Median(st.solve_us) / 1e3, max_us / 1e3, Median(st.iterations),
+        st.iterations.empty() ? 0.0 : *std::max_element(st.iterations.begin(), st.iterations.end()),
+        st.final_gamma[0] / kDeg, st.final_gamma[1] / kDeg, st.final_gamma[2] / kDeg,
+        st.final_gamma[3] / kDeg);
+  }
+}
+
+}  // namespace
+}  // namespace cmglab::test
