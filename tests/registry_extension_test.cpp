@@ -169,6 +169,21 @@ TEST(RegistryExtension, CaseNamesParse) {
   // testnull does not steer with the index derivatives: -th/-floor are errors for it.
   EXPECT_THROW(ParseCaseName("testnull-th0.1", {}), std::invalid_argument);
   EXPECT_THROW(ParseCaseName("lee-VTX", {}), std::invalid_argument);
+  // The receding-horizon law: mpc[-index]-k<K>-<preview|hold>-<backend>.
+  const LawOptions mpc = ParseCaseName("mpc-k20-preview-ipopt", {});
+  EXPECT_EQ(mpc.law, "mpc");
+  EXPECT_EQ(mpc.backend, "ipopt");
+  EXPECT_EQ(mpc.parameters.at("mpc.K"), 20.0);
+  EXPECT_EQ(mpc.parameters.at("mpc.preview"), 1.0);
+  const LawOptions mpc3 = ParseCaseName("mpc-V3-k20-hold-ipopt", {});
+  EXPECT_EQ(mpc3.index, IndexId::kV3);
+  EXPECT_EQ(mpc3.parameters.at("mpc.K"), 20.0);
+  EXPECT_EQ(mpc3.parameters.at("mpc.preview"), 0.0);
+  EXPECT_EQ(ParseCaseName("mpc-VT-k5-hold-ipopt", {}).index, registrar.vt);
+  EXPECT_THROW(ParseCaseName("mpc-k2.5-hold-ipopt", {}), std::invalid_argument);
+  EXPECT_THROW(ParseCaseName("mpc-k0-hold-ipopt", {}), std::invalid_argument);
+  EXPECT_THROW(ParseCaseName("lee-k20", {}), std::invalid_argument);  // mpc's tokens only
+  EXPECT_THROW(ParseCaseName("pinv-preview", {}), std::invalid_argument);
   // A law made from a parsed case runs (the lee law on VT here).
   const auto law = MakeSteeringLaw<4>(lee);
   const ArrayModel<4> model(MakePyramid(4, kPaperSkew));

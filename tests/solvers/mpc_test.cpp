@@ -5,7 +5,8 @@
 //   - the Ipopt formulation solver on an MPC problem (converged, feasible, within bounds);
 //   - the law through MakeSteeringLaw: one solve per interval, finite rates, preview vs hold;
 //   - DISABLED_ConstTorqueCases: the measurement of docs/solvers.md#the-mpc-law (run with
-//     --gtest_also_run_disabled_tests; CMGLAB_MPC_K, _H, _WV, _WR, _PREVIEW, _TRACK, _INDEX).
+//     --gtest_also_run_disabled_tests; CMGLAB_MPC_K, _H, _WV, _WR, _PREVIEW, _TRACK, _INDEX,
+//     _DURATION; CMGLAB_MPC_TRACE=1 prints every 25th step).
 #include "cmglab/steering/mpc.hpp"
 
 #include <gtest/gtest.h>
@@ -38,6 +39,7 @@ Case RandomCase(std::mt19937_64& rng, IndexId id, int K) {
   s.w_torque = 1.3;
   s.w_index = 0.7;
   s.w_rate = 0.1;
+  s.w_first = 3.0;
   s.index = id;
   Case c{MpcFormulation(s, 4), {}};
   std::uniform_real_distribution<double> rate(-1.5, 1.5), noise(-0.2, 0.2);
@@ -183,8 +185,8 @@ TEST(MpcIpopt, SolvesTheFormulation) {
   ASSERT_TRUE(f.Constraints(x, &g));
   EXPECT_LE(g.cwiseAbs().maxCoeff(), 1e-9);
   EXPECT_LE(x.tail(40).cwiseAbs().maxCoeff(), s.rate_max * (1 + 1e-8));
-  // The first interval delivers the torque (w_u dominates).
-  EXPECT_LE((k.F * x.segment(f.RateOffset(0), 4) - Vec3(0.3, -0.2, 0.1)).norm(), 1e-2);
+  // The first interval delivers the torque (w_u dominates; the error at its end counts too).
+  EXPECT_LE((k.F * x.segment(f.RateOffset(0), 4) - Vec3(0.3, -0.2, 0.1)).norm(), 3e-2);
   // A second solve of the same formulation (ReOptimizeTNLP) gives the same answer.
   Eigen::VectorXd x2;
   EXPECT_EQ(solver->Solve(f, &x2).termination, Termination::kConverged);
@@ -235,6 +237,9 @@ RunStats RunConst(const LawOptions& o, const Vec3& u, double duration, double t_
       st.iterations.push_back(r.diagnostics.solver.iterations);
     }
     st.fallbacks += r.diagnostics.fallback;
+    if (std::getenv("CMGLAB_MPC_TRACE") && k % 25 == 0)
+      std::printf("trace t %.3f err %.4f sigma3 %.4f gamma_deg %.1f %.1f %.1f %.1f\n", t, err, s3,
+                  gamma[0] / kDeg, gamma[1] / kDeg, gamma[2] / kDeg, gamma[3] / kDeg);
     gamma = g1;
   }
   st.rms_err = counted ? std::sqrt(sum / counted) : 0;
@@ -281,6 +286,8 @@ TEST(MpcLaw, DISABLED_ConstTorqueCases) {
   o.parameters["mpc.w_V"] = EnvOr("CMGLAB_MPC_WV", 1e-3);
   o.parameters["mpc.w_r"] = EnvOr("CMGLAB_MPC_WR", 1e-4);
   o.parameters["mpc.track"] = EnvOr("CMGLAB_MPC_TRACK", 0);
+  o.parameters["mpc.nudge"] = EnvOr("CMGLAB_MPC_NUDGE", 0.1);
+  o.parameters["mpc.w_u0"] = EnvOr("CMGLAB_MPC_WU0", 1);
   if (const char* id = std::getenv("CMGLAB_MPC_INDEX")) o.index = IndexIdFromString(id);
   for (const auto& [name, u] :
        std::vector<std::pair<std::string, Vec3>>{{"const-x", Vec3(1, 0, 0)},

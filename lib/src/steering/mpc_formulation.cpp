@@ -18,6 +18,7 @@ void MpcSettings::Validate() const {
   need(std::isfinite(w_torque) && w_torque >= 0, "weight w_u must be >= 0 and finite");
   need(std::isfinite(w_index) && w_index >= 0, "weight w_V must be >= 0 and finite");
   need(std::isfinite(w_rate) && w_rate >= 0, "weight w_r must be >= 0 and finite");
+  need(std::isfinite(w_first) && w_first >= 0, "factor w_u0 must be >= 0 and finite");
   need(std::isfinite(rate_max) && rate_max > 0, "rate_max must be > 0 and finite");
 }
 
@@ -42,8 +43,8 @@ void MpcFormulation::BuildStructures() {
       jacobian_.push_back({row, RateOffset(j) + i});
     }
   }
-  // Lower triangles of the δ_k and r_j blocks, and the full (r_j, δ_j) blocks (j ≥ 1): each cost
-  // term couples only the variables of its own interval.
+  // Lower triangles of the δ_k and r_j blocks, and the full (r_j, δ_j) (j ≥ 1) and (r_j, δ_{j+1})
+  // blocks: each cost term couples only the variables of its own interval.
   auto lower = [&](int off) {
     for (int a = 0; a < n_; ++a)
       for (int b = 0; b <= a; ++b) hessian_.push_back({off + a, off + b});
@@ -51,9 +52,9 @@ void MpcFormulation::BuildStructures() {
   for (int k = 1; k <= K; ++k) lower(DeltaOffset(k));
   for (int j = 0; j < K; ++j) {
     lower(RateOffset(j));
-    if (j == 0) continue;
-    for (int a = 0; a < n_; ++a)
-      for (int b = 0; b < n_; ++b) hessian_.push_back({RateOffset(j) + a, DeltaOffset(j) + b});
+    for (int k = std::max(j, 1); k <= j + 1; ++k)
+      for (int a = 0; a < n_; ++a)
+        for (int b = 0; b < n_; ++b) hessian_.push_back({RateOffset(j) + a, DeltaOffset(k) + b});
   }
   position_.assign(static_cast<size_t>(nv_) * nv_, -1);
   for (size_t p = 0; p < hessian_.size(); ++p)
@@ -119,19 +120,24 @@ bool MpcFormulation::Objective(const Eigen::VectorXd& x, double* f,
                                Eigen::VectorXd* gradient) const {
   const int K = s_.horizon;
   if (x.size() != nv_ || !x.allFinite()) return false;
-  const double scale = 1.0 / K, wu = s_.w_torque, wr = s_.w_rate;
+  const double scale = 1.0 / K, wu = 0.5 * s_.w_torque, wr = s_.w_rate;
   double sum = 0;
   if (gradient) gradient->setZero(nv_);
   for (int j = 0; j < K; ++j) {
-    Predicted(x, j, &Hk_, &Fk_);
     const auto r = x.segment(RateOffset(j), n_);
-    const Vec3 e = Fk_ * r - u_[j];
-    sum += wu * e.squaredNorm() + wr * r.squaredNorm();
-    if (!gradient) continue;
-    gradient->segment(RateOffset(j), n_) += 2 * wu * Fk_.transpose() * e + 2 * wr * r;
-    if (j == 0) continue;
-    for (int i = 0; i < n_; ++i)  // ∂e/∂δ_i = −h_i(δ) r_i
-      (*gradient)[DeltaOffset(j) + i] -= 2 * wu * r[i] * e.dot(Hk_.col(i));
+    sum += wr * r.squaredNorm();
+    if (gradient) gradient->segment(RateOffset(j), n_) += 2 * wr * r;
+    const double wj = (j == 0 ? s_.w_first : 1.0) * wu;
+    for (int k = j; k <= j + 1; ++k) {  // the torque error at both ends of the interval
+      Predicted(x, k, &Hk_, &Fk_);
+      const Vec3 e = Fk_ * r - u_[j];
+      sum += wj * e.squaredNorm();
+      if (!gradient) continue;
+      gradient->segment(RateOffset(j), n_) += 2 * wj * Fk_.transpose() * e;
+      if (k == 0) continue;
+      for (int i = 0; i < n_; ++i)  // ∂e/∂δ_i = −h_i(δ) r_i
+        (*gradient)[DeltaOffset(k) + i] -= 2 * wj * r[i] * e.dot(Hk_.col(i));
+    }
   }
   for (int k = 1; k <= K && s_.w_index > 0; ++k) {
     if (!IndexAt(x, k, gradient ? Order::kGradient : Order::kValue)) return false;
@@ -165,6 +171,29 @@ bool MpcFormulation::JacobianValues(const Eigen::VectorXd&, double* values) cons
   return true;
 }
 
+// wu ∇²‖e‖² of e = F(δ_k) r_j − u_j into values (k = j or j + 1).
+void MpcFormulation::TorqueHessian(const Eigen::VectorXd& x, int k, int j, double wu,
+                                   double* values) const {
+  Predicted(x, k, &Hk_, &Fk_);
+  const auto r = x.segment(RateOffset(j), n_);
+  const Vec3 e = Fk_ * r - u_[j];
+  const int R = RateOffset(j);
+  const Eigen::MatrixXd FtF = Fk_.transpose() * Fk_;
+  for (int a = 0; a < n_; ++a)
+    for (int b = 0; b <= a; ++b) Add(R + a, R + b, wu * FtF(a, b), values);
+  if (k == 0) return;
+  const int D = DeltaOffset(k);
+  Jd_.resize(3, n_);
+  for (int i = 0; i < n_; ++i) Jd_.col(i) = -r[i] * Hk_.col(i);
+  const Eigen::MatrixXd DtD = Jd_.transpose() * Jd_, FtD = Fk_.transpose() * Jd_;
+  for (int a = 0; a < n_; ++a) {
+    for (int b = 0; b <= a; ++b)
+      Add(D + a, D + b, wu * (DtD(a, b) - (a == b ? r[a] * e.dot(Fk_.col(a)) : 0.0)), values);
+    for (int b = 0; b < n_; ++b)
+      Add(R + a, D + b, wu * (FtD(a, b) - (a == b ? e.dot(Hk_.col(a)) : 0.0)), values);
+  }
+}
+
 // σ∇²J; the constraints are linear, so the multipliers add nothing. Per interval j with
 // e = F(δ_j) r_j − u_j: ∂e/∂r_i = f_i, ∂e/∂δ_i = −h_i r_i, ∂²e/∂δ_i² = −f_i r_i,
 // ∂²e/∂δ_i∂r_i = −h_i, and ∇²‖e‖² = 2 JᵀJ + 2 Σ e_m ∇²e_m.
@@ -173,26 +202,12 @@ bool MpcFormulation::HessianValues(const Eigen::VectorXd& x, double sigma, const
   const int K = s_.horizon;
   if (x.size() != nv_ || !x.allFinite()) return false;
   std::fill(values, values + hessian_.size(), 0.0);
-  const double c = sigma / K, wu = 2 * s_.w_torque * c, wr = 2 * s_.w_rate * c;
-  Eigen::Matrix3Xd Jd(3, n_);
+  const double c = sigma / K, wu = s_.w_torque * c, wr = 2 * s_.w_rate * c;
   for (int j = 0; j < K; ++j) {
-    Predicted(x, j, &Hk_, &Fk_);
-    const auto r = x.segment(RateOffset(j), n_);
-    const Vec3 e = Fk_ * r - u_[j];
     const int R = RateOffset(j);
-    const Eigen::MatrixXd FtF = Fk_.transpose() * Fk_;
-    for (int a = 0; a < n_; ++a)
-      for (int b = 0; b <= a; ++b) Add(R + a, R + b, wu * FtF(a, b) + (a == b ? wr : 0.0), values);
-    if (j == 0) continue;
-    const int D = DeltaOffset(j);
-    for (int i = 0; i < n_; ++i) Jd.col(i) = -r[i] * Hk_.col(i);
-    const Eigen::MatrixXd DtD = Jd.transpose() * Jd, FtD = Fk_.transpose() * Jd;
-    for (int a = 0; a < n_; ++a) {
-      for (int b = 0; b <= a; ++b)
-        Add(D + a, D + b, wu * (DtD(a, b) - (a == b ? r[a] * e.dot(Fk_.col(a)) : 0.0)), values);
-      for (int b = 0; b < n_; ++b)
-        Add(R + a, D + b, wu * (FtD(a, b) - (a == b ? e.dot(Hk_.col(a)) : 0.0)), values);
-    }
+    for (int a = 0; a < n_; ++a) Add(R + a, R + a, wr, values);
+    for (int k = j; k <= j + 1; ++k)
+      TorqueHessian(x, k, j, (j == 0 ? s_.w_first : 1.0) * wu, values);
   }
   for (int k = 1; k <= K && s_.w_index > 0; ++k) {
     if (!IndexAt(x, k, Order::kHessian)) return false;

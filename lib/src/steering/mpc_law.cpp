@@ -1,6 +1,7 @@
 // The `mpc` law: the receding-horizon formulation (cmglab/steering/mpc.hpp) solved every h
 // seconds by the formulation solver LawOptions::backend names; the first interval's rates are held
 // for h. docs/solvers.md#the-mpc-law.
+#include <Eigen/SVD>
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -17,13 +18,17 @@ std::vector<LawParameter> MpcParameters() {
   return {
       {"K", 20, 1, 200, "", "horizon: number of control intervals (an integer)"},
       {"h", 0.05, 1e-4, 10, "s", "interval length; one solve per interval, its rates held"},
-      {"w_u", 1, 0, 1e6, "", "weight of the torque error |F rates - u|^2 per interval"},
+      {"w_u", 1, 0, 1e6, "",
+       "weight of the torque error norm(F rates - u)^2 at both ends of each interval"},
+      {"w_u0", 1, 0, 1e6, "", "factor on w_u in the first interval (the one applied)"},
       {"w_V", 1e-3, 0, 1e6, "", "weight of the index V at the end of each interval"},
-      {"w_r", 1e-4, 0, 1e6, "", "weight of |rates|^2 per interval"},
-      {"rate_max", 2, 1e-6, 1e3, "rad/s", "bound |rate_i| <= rate_max in every interval"},
+      {"w_r", 1e-4, 0, 1e6, "", "weight of norm(rates)^2 per interval"},
+      {"rate_max", 2, 1e-6, 1e3, "rad/s",
+       "bound abs(rate_i) <= rate_max in every interval (and <= the law rate limit)"},
       {"preview", 1, 0, 1, "", "1: u_j = the plant's command at t + jh; 0: the current u held"},
       {"track", 0, 0, 1, "", "1: every step add pinv(F)(u - F rates) to the held rates"},
       {"max_iter", 100, 1, 10000, "", "solver iteration budget per solve"},
+      {"nudge", 0.1, 0, 1e3, "rad/s", "null-motion rate added to a cold start (breaks symmetry)"},
   };
 }
 
@@ -40,6 +45,7 @@ MpcSettings SettingsFrom(const LawOptions& o) {
   s.w_torque = v("w_u");
   s.w_index = v("w_V");
   s.w_rate = v("w_r");
+  s.w_first = v("w_u0");
   s.rate_max = v("rate_max");
   if (o.rate_limit > 0) s.rate_max = std::min(s.rate_max, o.rate_limit);
   s.index = o.index;
@@ -53,6 +59,7 @@ class MpcLaw final : public SteeringLaw<N> {
   explicit MpcLaw(const LawOptions& o) : SteeringLaw<N>(o), settings_(SettingsFrom(o)) {
     preview_ = LawParameterValue(o, "preview") != 0;
     track_ = LawParameterValue(o, "track") != 0;
+    nudge_ = LawParameterValue(o, "nudge");
     solver_options_.max_iterations = static_cast<int>(LawParameterValue(o, "max_iter"));
     const auto names = FormulationSolverNames();
     if (std::find(names.begin(), names.end(), o.backend) == names.end())
@@ -100,6 +107,7 @@ class MpcLaw final : public SteeringLaw<N> {
 
   MpcSettings settings_;
   bool preview_ = true, track_ = false;
+  double nudge_ = 0;
   FormulationSolverOptions solver_options_;
 };
 
@@ -110,7 +118,19 @@ void MpcLaw<N>::StartRates(State& st, const Mat3N<N>& F, const Vec3& u, double t
   const int K = settings_.horizon, n = static_cast<int>(F.cols());
   st.start_rates.resize(K * n);
   if (!st.have_plan) {
-    const VecN<N> r = SafeRates(F, u);
+    VecN<N> r = SafeRates(F, u);
+    if (nudge_ > 0 && n > 3) {
+      // Along the null direction of F (last right singular vector, its largest entry positive):
+      // a symmetric start (γ = 0 and u along an axis) would keep every iterate symmetric, on a
+      // stationary path that runs into the trap.
+      Eigen::JacobiSVD<Mat3N<N>> svd(F, Eigen::ComputeFullV);
+      VecN<N> null = svd.matrixV().col(n - 1);
+      Eigen::Index imax = 0;
+      null.cwiseAbs().maxCoeff(&imax);
+      if (null[imax] < 0) null = -null;
+      r += nudge_ * null;
+      ApplyRateLimit<N>(settings_.rate_max, &r);
+    }
     for (int j = 0; j < K; ++j) st.start_rates.segment(j * n, n) = r;
     return;
   }

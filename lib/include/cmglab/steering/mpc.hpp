@@ -7,7 +7,10 @@
 // Constraints (linear, constant Jacobian): δ_{j+1} − δ_j − h r_j = 0, j = 0…K−1.
 // Bounds: |r_j,i| ≤ rate_max; δ free.
 // Cost (mean over the intervals, so the weights do not scale with K):
-//   J = (1/K) Σ_j [ w_u ‖F(γ + δ_j) r_j − u_j‖² + w_V V(γ + δ_{j+1}) + w_r ‖r_j‖² ]
+//   J = (1/K) Σ_j [ (c_j w_u/2)(‖F(γ + δ_j) r_j − u_j‖² + ‖F(γ + δ_{j+1}) r_j − u_j‖²)
+//                   + w_V V(γ + δ_{j+1}) + w_r ‖r_j‖² ],   c_0 = w_u0, c_j = 1 for j ≥ 1
+// The torque error at both ends of an interval (the trapezoid rule for its mean square): held
+// rates drift off u as the gimbals turn, and the start of the interval alone would not see it.
 // F(γ + δ) is predicted from the current columns by eq. (3): column i turns by δ_i, f_i(δ) =
 // cos δ_i f_i − sin δ_i h_i, h_i(δ) = cos δ_i h_i + sin δ_i f_i, so ∂f_i/∂δ_i = −h_i(δ),
 // ∂h_i/∂δ_i = f_i(δ) — exact, and no array model is needed. V is the configured index with its
@@ -27,6 +30,7 @@ struct MpcSettings {
   double w_torque = 1.0;   // w_u ≥ 0
   double w_index = 1e-3;   // w_V ≥ 0
   double w_rate = 1e-4;    // w_r ≥ 0
+  double w_first = 1.0;    // w_u0 ≥ 0: factor on w_u in the first interval (the one applied)
   double rate_max = 2.0;   // > 0, rad/s
   IndexId index = IndexId::kV3;
   // Throws std::invalid_argument naming the first bad field (K < 1, h ≤ 0, a NaN, …).
@@ -68,6 +72,7 @@ class MpcFormulation final : public Formulation {
   void Predicted(const Eigen::VectorXd& x, int k, Eigen::Matrix3Xd* H, Eigen::Matrix3Xd* F) const;
   // V at γ + δ_k (k ≥ 1) with gradient/Hessian as `order` asks, into index_result_.
   bool IndexAt(const Eigen::VectorXd& x, int k, Order order) const;
+  void TorqueHessian(const Eigen::VectorXd& x, int k, int j, double wu, double* values) const;
   // values[position of (row, col)] += v, row ≥ col.
   void Add(int row, int col, double v, double* values) const {
     values[position_[row * nv_ + col]] += v;
@@ -81,7 +86,7 @@ class MpcFormulation final : public Formulation {
   std::vector<SparseEntry> jacobian_, hessian_;
   std::vector<int> position_;  // nv × nv: the Hessian entry of (row, col), row ≥ col, or −1
   // Scratch of the evaluations (one formulation serves one solver at a time).
-  mutable Eigen::Matrix3Xd Hk_, Fk_;
+  mutable Eigen::Matrix3Xd Hk_, Fk_, Jd_;
   mutable IndexWorkspace<kDynamic> index_ws_;
   mutable IndexResult<kDynamic> index_result_;
 };
