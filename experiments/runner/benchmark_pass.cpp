@@ -97,14 +97,13 @@ BenchmarkPass RunBenchmarkPass(bool quick) {
       }
     }
   }
-  // Every registered law; a law that steers with an index once per index (and mode, where the
-  // paper's approximation differs), and every compiled back-end on V1 and V3.
+  // Every registered law but one with a back-end of its own (mpc); a law that steers with an index
+  // once per index (and mode, where the paper's approximation differs), and every compiled
+  // back-end on V1 and V3.
   std::vector<std::string> cases;
   for (const std::string& law : SteeringLawNames()) {
-    if (FindSteeringLaw(law)->takes_backend)
-      continue;  // mpc: a back-end of its own, not timed here
-    if (!FindSteeringLaw(law)->uses_index_derivatives) {
-      cases.push_back(law);
+    if (const SteeringLawDefinition* d = FindSteeringLaw(law); !d->uses_index_derivatives) {
+      if (!d->takes_backend) cases.push_back(law);
       continue;
     }
     for (const IndexInfo& info : AllIndices()) {
