@@ -6,7 +6,8 @@
 //   - the law through MakeSteeringLaw: one solve per interval, finite rates, preview vs hold;
 //   - DISABLED_ConstTorqueCases: the measurement of docs/solvers.md#the-mpc-law (run with
 //     --gtest_also_run_disabled_tests; CMGLAB_MPC_K, _H, _WV, _WR, _PREVIEW, _TRACK, _INDEX,
-//     _DURATION; CMGLAB_MPC_TRACE=1 prints every 25th step).
+//     _DURATION, _WU0, _DISCOUNT, _STARTS, _SPREAD, _NUDGE; CMGLAB_MPC_TRACE=1 prints every 25th
+//     step; CMGLAB_MPC_LAW=pinv runs another law instead).
 #include "cmglab/steering/mpc.hpp"
 
 #include <gtest/gtest.h>
@@ -40,6 +41,7 @@ Case RandomCase(std::mt19937_64& rng, IndexId id, int K) {
   s.w_index = 0.7;
   s.w_rate = 0.1;
   s.w_first = 3.0;
+  s.discount = 0.9;
   s.index = id;
   Case c{MpcFormulation(s, 4), {}};
   std::uniform_real_distribution<double> rate(-1.5, 1.5), noise(-0.2, 0.2);
@@ -149,6 +151,7 @@ TEST(MpcFormulation, BadSettingsNameTheParameter) {
   ExpectThrowNaming(with([](MpcSettings& s) { s.interval = std::nan(""); }), "interval h");
   ExpectThrowNaming(with([](MpcSettings& s) { s.w_index = std::nan(""); }), "w_V");
   ExpectThrowNaming(with([](MpcSettings& s) { s.rate_max = -1; }), "rate_max");
+  ExpectThrowNaming(with([](MpcSettings& s) { s.discount = 0; }), "discount");
   solvers::RegisterAll();
   for (const auto& [key, v] : std::vector<std::pair<std::string, double>>{
            {"mpc.K", 0}, {"mpc.K", 2.5}, {"mpc.h", 0}, {"mpc.h", std::nan("")}}) {
@@ -200,6 +203,7 @@ struct RunStats {
   double min_sigma3_all = 1e9, max_err_all = 0;
   int solves = 0, fallbacks = 0;
   std::vector<double> solve_us, iterations;
+  double window_max[3] = {0, 0, 0};  // max error over [0, 1), [1, 2), [2, t_end_error) s
   Eigen::Vector4d final_gamma;
 };
 
@@ -227,6 +231,8 @@ RunStats RunConst(const LawOptions& o, const Vec3& u, double duration, double t_
     st.min_sigma3_all = std::min(st.min_sigma3_all, s3);
     if (t < t_end_error) {
       st.max_err = std::max(st.max_err, err);
+      double& w = st.window_max[t < 1 ? 0 : t < 2 ? 1 : 2];
+      w = std::max(w, err);
       st.min_sigma3 = std::min(st.min_sigma3, s3);
       sum += err * err;
       ++counted;
@@ -288,7 +294,15 @@ TEST(MpcLaw, DISABLED_ConstTorqueCases) {
   o.parameters["mpc.track"] = EnvOr("CMGLAB_MPC_TRACK", 0);
   o.parameters["mpc.nudge"] = EnvOr("CMGLAB_MPC_NUDGE", 0.1);
   o.parameters["mpc.w_u0"] = EnvOr("CMGLAB_MPC_WU0", 1);
+  o.parameters["mpc.starts"] = EnvOr("CMGLAB_MPC_STARTS", 1);
+  o.parameters["mpc.discount"] = EnvOr("CMGLAB_MPC_DISCOUNT", 0.85);
+  o.parameters["mpc.spread"] = EnvOr("CMGLAB_MPC_SPREAD", 1);
   if (const char* id = std::getenv("CMGLAB_MPC_INDEX")) o.index = IndexIdFromString(id);
+  if (const char* law = std::getenv("CMGLAB_MPC_LAW")) {  // a reference law, e.g. pinv
+    o = LawOptions{};
+    o.law = law;
+    o.rate_limit = 2.0;
+  }
   for (const auto& [name, u] :
        std::vector<std::pair<std::string, Vec3>>{{"const-x", Vec3(1, 0, 0)},
                                                  {"const-y", Vec3(0, 1, 0)},
@@ -297,11 +311,13 @@ TEST(MpcLaw, DISABLED_ConstTorqueCases) {
     const double max_us =
         st.solve_us.empty() ? 0 : *std::max_element(st.solve_us.begin(), st.solve_us.end());
     std::printf(
-        "%s: until 3.2 s max err %.3g rms err %.3g min sigma3 %.3g | whole run max err %.3g "
+        "%s: until 3.2 s max err %.3g rms err %.3g min sigma3 %.3g (max err in [0,1) %.3g, "
+        "[1,2) %.3g, [2,3.2) %.3g) | whole run max err %.3g "
         "min sigma3 %.3g | solves %d fallback steps %d | solve ms median %.2f max %.2f | "
         "iterations median %.0f max %.0f | final gamma deg %.1f %.1f %.1f %.1f\n",
-        name.c_str(), st.max_err, st.rms_err, st.min_sigma3, st.max_err_all, st.min_sigma3_all,
-        st.solves, st.fallbacks, Median(st.solve_us) / 1e3, max_us / 1e3, Median(st.iterations),
+        name.c_str(), st.max_err, st.rms_err, st.min_sigma3, st.window_max[0], st.window_max[1],
+        st.window_max[2], st.max_err_all, st.min_sigma3_all, st.solves, st.fallbacks,
+        Median(st.solve_us) / 1e3, max_us / 1e3, Median(st.iterations),
         st.iterations.empty() ? 0.0 : *std::max_element(st.iterations.begin(), st.iterations.end()),
         st.final_gamma[0] / kDeg, st.final_gamma[1] / kDeg, st.final_gamma[2] / kDeg,
         st.final_gamma[3] / kDeg);

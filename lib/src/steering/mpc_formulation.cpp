@@ -19,6 +19,7 @@ void MpcSettings::Validate() const {
   need(std::isfinite(w_index) && w_index >= 0, "weight w_V must be >= 0 and finite");
   need(std::isfinite(w_rate) && w_rate >= 0, "weight w_r must be >= 0 and finite");
   need(std::isfinite(w_first) && w_first >= 0, "factor w_u0 must be >= 0 and finite");
+  need(discount > 0 && discount <= 1, "discount must be in (0, 1]");
   need(std::isfinite(rate_max) && rate_max > 0, "rate_max must be > 0 and finite");
 }
 
@@ -127,7 +128,7 @@ bool MpcFormulation::Objective(const Eigen::VectorXd& x, double* f,
     const auto r = x.segment(RateOffset(j), n_);
     sum += wr * r.squaredNorm();
     if (gradient) gradient->segment(RateOffset(j), n_) += 2 * wr * r;
-    const double wj = (j == 0 ? s_.w_first : 1.0) * wu;
+    const double wj = TorqueFactor(j) * wu;
     for (int k = j; k <= j + 1; ++k) {  // the torque error at both ends of the interval
       Predicted(x, k, &Hk_, &Fk_);
       const Vec3 e = Fk_ * r - u_[j];
@@ -206,8 +207,7 @@ bool MpcFormulation::HessianValues(const Eigen::VectorXd& x, double sigma, const
   for (int j = 0; j < K; ++j) {
     const int R = RateOffset(j);
     for (int a = 0; a < n_; ++a) Add(R + a, R + a, wr, values);
-    for (int k = j; k <= j + 1; ++k)
-      TorqueHessian(x, k, j, (j == 0 ? s_.w_first : 1.0) * wu, values);
+    for (int k = j; k <= j + 1; ++k) TorqueHessian(x, k, j, TorqueFactor(j) * wu, values);
   }
   for (int k = 1; k <= K && s_.w_index > 0; ++k) {
     if (!IndexAt(x, k, Order::kHessian)) return false;

@@ -21,6 +21,7 @@ std::vector<LawParameter> MpcParameters() {
       {"w_u", 1, 0, 1e6, "",
        "weight of the torque error norm(F rates - u)^2 at both ends of each interval"},
       {"w_u0", 1, 0, 1e6, "", "factor on w_u in the first interval (the one applied)"},
+      {"discount", 0.85, 1e-6, 1, "", "factor discount^j on w_u in interval j (j >= 1)"},
       {"w_V", 1e-3, 0, 1e6, "", "weight of the index V at the end of each interval"},
       {"w_r", 1e-4, 0, 1e6, "", "weight of norm(rates)^2 per interval"},
       {"rate_max", 2, 1e-6, 1e3, "rad/s",
@@ -28,6 +29,9 @@ std::vector<LawParameter> MpcParameters() {
       {"preview", 1, 0, 1, "", "1: u_j = the plant's command at t + jh; 0: the current u held"},
       {"track", 0, 0, 1, "", "1: every step add pinv(F)(u - F rates) to the held rates"},
       {"max_iter", 100, 1, 10000, "", "solver iteration budget per solve"},
+      {"starts", 1, 1, 3, "",
+       "solves per interval: the warm start, then it +/- spread (best kept)"},
+      {"spread", 1, 0, 1e3, "rad/s", "null-motion rate added to the extra starts"},
       {"nudge", 0.1, 0, 1e3, "rad/s", "null-motion rate added to a cold start (breaks symmetry)"},
   };
 }
@@ -46,6 +50,7 @@ MpcSettings SettingsFrom(const LawOptions& o) {
   s.w_index = v("w_V");
   s.w_rate = v("w_r");
   s.w_first = v("w_u0");
+  s.discount = v("discount");
   s.rate_max = v("rate_max");
   if (o.rate_limit > 0) s.rate_max = std::min(s.rate_max, o.rate_limit);
   s.index = o.index;
@@ -60,6 +65,10 @@ class MpcLaw final : public SteeringLaw<N> {
     preview_ = LawParameterValue(o, "preview") != 0;
     track_ = LawParameterValue(o, "track") != 0;
     nudge_ = LawParameterValue(o, "nudge");
+    starts_ = static_cast<int>(LawParameterValue(o, "starts"));
+    spread_ = LawParameterValue(o, "spread");
+    if (starts_ != LawParameterValue(o, "starts"))
+      throw std::invalid_argument("law 'mpc': parameter mpc.starts must be 1, 2 or 3");
     solver_options_.max_iterations = static_cast<int>(LawParameterValue(o, "max_iter"));
     const auto names = FormulationSolverNames();
     if (std::find(names.begin(), names.end(), o.backend) == names.end())
@@ -104,10 +113,24 @@ class MpcLaw final : public SteeringLaw<N> {
   }
   void Solve(State& st, const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const;
   void StartRates(State& st, const Mat3N<N>& F, const Vec3& u, double t) const;
+  bool SolveOnce(State& st, const Kinematics<N>& kin, Eigen::VectorXd* x, double* objective,
+                 SolverSummary* s) const;
+  // The unit null direction of F (last right singular vector, its largest entry positive; zero
+  // for n ≤ 3).
+  static VecN<N> NullDirection(const Mat3N<N>& F) {
+    const int n = static_cast<int>(F.cols());
+    if (n <= 3) return VecN<N>::Zero(n);
+    Eigen::JacobiSVD<Mat3N<N>> svd(F, Eigen::ComputeFullV);
+    VecN<N> null = svd.matrixV().col(n - 1);
+    Eigen::Index imax = 0;
+    null.cwiseAbs().maxCoeff(&imax);
+    return null[imax] < 0 ? VecN<N>(-null) : null;
+  }
 
   MpcSettings settings_;
   bool preview_ = true, track_ = false;
-  double nudge_ = 0;
+  double nudge_ = 0, spread_ = 1;
+  int starts_ = 1;
   FormulationSolverOptions solver_options_;
 };
 
@@ -119,16 +142,9 @@ void MpcLaw<N>::StartRates(State& st, const Mat3N<N>& F, const Vec3& u, double t
   st.start_rates.resize(K * n);
   if (!st.have_plan) {
     VecN<N> r = SafeRates(F, u);
-    if (nudge_ > 0 && n > 3) {
-      // Along the null direction of F (last right singular vector, its largest entry positive):
-      // a symmetric start (γ = 0 and u along an axis) would keep every iterate symmetric, on a
-      // stationary path that runs into the trap.
-      Eigen::JacobiSVD<Mat3N<N>> svd(F, Eigen::ComputeFullV);
-      VecN<N> null = svd.matrixV().col(n - 1);
-      Eigen::Index imax = 0;
-      null.cwiseAbs().maxCoeff(&imax);
-      if (null[imax] < 0) null = -null;
-      r += nudge_ * null;
+    if (nudge_ > 0) {
+      // A symmetric start (γ = 0 and u along an axis) would keep every iterate symmetric.
+      r += nudge_ * NullDirection(F);
       ApplyRateLimit<N>(settings_.rate_max, &r);
     }
     for (int j = 0; j < K; ++j) st.start_rates.segment(j * n, n) = r;
@@ -139,6 +155,28 @@ void MpcLaw<N>::StartRates(State& st, const Mat3N<N>& F, const Vec3& u, double t
   const MpcFormulation& f = st.formulation;
   for (int j = 0; j < K; ++j)
     st.start_rates.segment(j * n, n) = st.plan.segment(f.RateOffset(std::min(j + shift, K - 1)), n);
+}
+
+// One solve from st.start_rates: true (and x, *objective set) if it converged to a finite x with
+// a finite cost. Adds its iterations and time to *s.
+template <int N>
+bool MpcLaw<N>::SolveOnce(State& st, const Kinematics<N>& kin, Eigen::VectorXd* x,
+                          double* objective, SolverSummary* s) const {
+  st.formulation.Set(kin.H, kin.F, st.commands, st.start_rates);
+  SolverSummary r;
+  const auto t0 = std::chrono::steady_clock::now();
+  try {
+    r = st.solver->Solve(st.formulation, x);
+  } catch (...) {
+    r = SolverSummary{};
+    r.termination = Termination::kException;
+  }
+  s->time_us +=
+      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
+  s->iterations += r.iterations;
+  if (s->termination != Termination::kConverged) s->termination = r.termination;
+  return r.termination == Termination::kConverged && x->size() == st.formulation.num_variables() &&
+         x->allFinite() && st.formulation.Objective(*x, objective, nullptr);
 }
 
 template <int N>
@@ -154,32 +192,40 @@ void MpcLaw<N>::Solve(State& st, const Vec3& u, double t, SteerWorkspace<N>* ws,
     }
   }
   StartRates(st, kin.F, u, t);
-  st.formulation.Set(kin.H, kin.F, st.commands, st.start_rates);
+  const Eigen::VectorXd warm = st.start_rates;
   SolverSummary& s = out->diagnostics.solver;
+  s = SolverSummary{};
+  s.termination = Termination::kFailed;
   out->diagnostics.solver_used = true;
-  Eigen::VectorXd x;
-  const auto t0 = std::chrono::steady_clock::now();
-  try {
-    s = st.solver->Solve(st.formulation, &x);
-  } catch (...) {
-    s = SolverSummary{};
-    s.termination = Termination::kException;
+  Eigen::VectorXd x, best;
+  double objective = 0, best_objective = std::numeric_limits<double>::infinity();
+  // Start 0: the warm start; starts 1, 2: it ± spread along the null direction of F in every
+  // interval (another basin: the warm start alone may keep a symmetric, trapped path).
+  for (int k = 0; k < starts_; ++k) {
+    st.start_rates = warm;
+    if (k > 0) {
+      const VecN<N> dn = (k % 2 ? spread_ : -spread_) * NullDirection(kin.F);
+      for (int j = 0; j < K; ++j) {
+        VecN<N> r = warm.segment(j * n, n) + dn;
+        ApplyRateLimit<N>(settings_.rate_max, &r);
+        st.start_rates.segment(j * n, n) = r;
+      }
+    }
+    if (SolveOnce(st, kin, &x, &objective, &s) && objective < best_objective) {
+      best = x;
+      best_objective = objective;
+      s.termination = Termination::kConverged;
+    }
   }
-  s.time_us =
-      std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - t0).count();
-  double objective = std::numeric_limits<double>::quiet_NaN();
-  const bool ok = s.termination == Termination::kConverged &&
-                  x.size() == st.formulation.num_variables() && x.allFinite() &&
-                  st.formulation.Objective(x, &objective, nullptr);
   st.last_solve = t;
   st.next_solve = t + settings_.interval;
   st.started = true;
-  st.have_plan = ok;
-  if (ok) {
-    st.plan = x;
-    st.held = x.segment(st.formulation.RateOffset(0), n);
+  st.have_plan = std::isfinite(best_objective);
+  if (st.have_plan) {
+    st.plan = best;
+    st.held = best.segment(st.formulation.RateOffset(0), n);
     ApplyRateLimit<N>(settings_.rate_max, &st.held);  // bounds met to the solver's tolerance
-    s.objective = objective;
+    s.objective = best_objective;
   } else {
     s.fallback = true;
     out->diagnostics.fallback = true;

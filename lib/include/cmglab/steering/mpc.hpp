@@ -8,7 +8,7 @@
 // Bounds: |r_j,i| ≤ rate_max; δ free.
 // Cost (mean over the intervals, so the weights do not scale with K):
 //   J = (1/K) Σ_j [ (c_j w_u/2)(‖F(γ + δ_j) r_j − u_j‖² + ‖F(γ + δ_{j+1}) r_j − u_j‖²)
-//                   + w_V V(γ + δ_{j+1}) + w_r ‖r_j‖² ],   c_0 = w_u0, c_j = 1 for j ≥ 1
+//                   + w_V V(γ + δ_{j+1}) + w_r ‖r_j‖² ],   c_j = ρʲ (j ≥ 1), c_0 = w_u0
 // The torque error at both ends of an interval (the trapezoid rule for its mean square): held
 // rates drift off u as the gimbals turn, and the start of the interval alone would not see it.
 // F(γ + δ) is predicted from the current columns by eq. (3): column i turns by δ_i, f_i(δ) =
@@ -17,6 +17,7 @@
 // exact gradient and Hessian (HessianMode::kExact).
 #pragma once
 
+#include <cmath>
 #include <vector>
 
 #include "cmglab/indices/index.hpp"
@@ -31,6 +32,7 @@ struct MpcSettings {
   double w_index = 1e-3;   // w_V ≥ 0
   double w_rate = 1e-4;    // w_r ≥ 0
   double w_first = 1.0;    // w_u0 ≥ 0: factor on w_u in the first interval (the one applied)
+  double discount = 1.0;   // ρ ∈ (0, 1]: factor ρʲ on w_u in interval j
   double rate_max = 2.0;   // > 0, rad/s
   IndexId index = IndexId::kV3;
   // Throws std::invalid_argument naming the first bad field (K < 1, h ≤ 0, a NaN, …).
@@ -73,6 +75,7 @@ class MpcFormulation final : public Formulation {
   // V at γ + δ_k (k ≥ 1) with gradient/Hessian as `order` asks, into index_result_.
   bool IndexAt(const Eigen::VectorXd& x, int k, Order order) const;
   void TorqueHessian(const Eigen::VectorXd& x, int k, int j, double wu, double* values) const;
+  double TorqueFactor(int j) const { return j == 0 ? s_.w_first : std::pow(s_.discount, j); }
   // values[position of (row, col)] += v, row ≥ col.
   void Add(int row, int col, double v, double* values) const {
     values[position_[row * nv_ + col]] += v;
