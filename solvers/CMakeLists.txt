@@ -44,6 +44,7 @@ if(CMGLAB_WITH_NLOPT)
   find_package(NLopt 2.7 QUIET)
   cmglab_add_solver_backend(nlopt NLopt_FOUND "NLopt 2.7 was not found" libnlopt-cxx-dev
                             NLopt::nlopt)
+  target_sources(cmglab_solver_nlopt PRIVATE nlopt/nlopt_formulation.cpp)
 endif()
 
 add_library(cmglab_solvers registry.cpp)

@@ -102,6 +102,9 @@ void RegisterAll() {
 #ifdef CMGLAB_HAVE_IPOPT
   RegisterFormulationSolver("ipopt", &MakeIpoptFormulationSolver);
 #endif
+#ifdef CMGLAB_HAVE_NLOPT
+  RegisterFormulationSolver("nlopt", &MakeNloptFormulationSolver);
+#endif
   for (const auto& e : Entries()) {
     const std::string name = e.name;
     if (!e.make4) {

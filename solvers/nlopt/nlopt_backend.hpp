@@ -19,9 +19,15 @@
 #pragma once
 
 #include "cmglab/solvers/backend_factory.hpp"
+#include "cmglab/steering/formulation.hpp"
 
 namespace cmglab::solvers {
 
 CMGLAB_DECLARE_SOLVER_BACKEND(MakeNloptBackend)
+
+// The NLopt solver of any Formulation (nlopt_formulation.cpp): SLSQP, bounds as given, equality
+// rows as one vector equality constraint, the other finite bounds of g as inequalities, the
+// Jacobian dense. Throws std::invalid_argument for invalid options or any backend option.
+std::unique_ptr<FormulationSolver> MakeNloptFormulationSolver(const FormulationSolverOptions& o);
 
 }  // namespace cmglab::solvers

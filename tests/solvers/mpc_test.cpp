@@ -2,12 +2,13 @@
 //   - every derivative (gradient, constraint Jacobian, Hessian of the Lagrangian with random
 //     multipliers) against central finite differences, for every registered index;
 //   - the sparsity structures (lower triangle, no duplicates) and bad settings;
-//   - the Ipopt formulation solver on an MPC problem (converged, feasible, within bounds);
+//   - every compiled formulation solver (Ipopt, NLopt) on an MPC problem (converged, feasible,
+//     within bounds, the same minimum);
 //   - the law through MakeSteeringLaw: one solve per interval, finite rates, preview vs hold;
 //   - DISABLED_ConstTorqueCases: the measurement of docs/solvers.md#the-mpc-law (run with
 //     --gtest_also_run_disabled_tests; CMGLAB_MPC_K, _H, _WV, _WR, _PREVIEW, _TRACK, _INDEX,
 //     _DURATION, _WU0, _DISCOUNT, _STARTS, _SPREAD, _NUDGE; CMGLAB_MPC_TRACE=1 prints every 25th
-//     step; CMGLAB_MPC_LAW=pinv runs another law instead).
+//     step; CMGLAB_MPC_BACKEND=nlopt another solver; CMGLAB_MPC_LAW=pinv another law).
 #include "cmglab/steering/mpc.hpp"
 
 #include <gtest/gtest.h>
@@ -166,35 +167,50 @@ TEST(MpcFormulation, BadSettingsNameTheParameter) {
   ExpectThrowNaming([&] { MakeSteeringLaw<4>(o); }, "formulation solver");
 }
 
-bool HaveIpopt() {
+bool HaveSolver(const std::string& name) {
   solvers::RegisterAll();
   const auto names = FormulationSolverNames();
-  return std::find(names.begin(), names.end(), "ipopt") != names.end();
+  return std::find(names.begin(), names.end(), name) != names.end();
 }
 
-TEST(MpcIpopt, SolvesTheFormulation) {
-  if (!HaveIpopt()) GTEST_SKIP() << "Ipopt not compiled in";
+// Every compiled formulation solver on one MPC problem: converged, feasible, within the bounds,
+// the first interval delivering the torque; a second solve of the same formulation agrees.
+class MpcSolverTest : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MpcSolverTest, SolvesTheFormulation) {
+  if (!HaveSolver(GetParam())) GTEST_SKIP() << GetParam() << " not compiled in";
   const Array a = MakePyramid(4, kPaperSkew);
   const RefKinematics k = RotatedKinematics(a, Deg({10, 20, -30, 40}));
   MpcSettings s;
   s.horizon = 10;
   MpcFormulation f(s, 4);
   f.Set(k.H, k.F, std::vector<Vec3>(10, Vec3(0.3, -0.2, 0.1)), Eigen::VectorXd::Zero(40));
-  auto solver = MakeFormulationSolver("ipopt", {});
+  auto solver = MakeFormulationSolver(GetParam(), {});
+  EXPECT_EQ(solver->name(), GetParam());
   Eigen::VectorXd x, g;
   const SolverSummary r = solver->Solve(f, &x);
   ASSERT_EQ(r.termination, Termination::kConverged);
   EXPECT_GT(r.iterations, 0);
   ASSERT_TRUE(f.Constraints(x, &g));
-  EXPECT_LE(g.cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_LE(g.cwiseAbs().maxCoeff(), 1e-8);
   EXPECT_LE(x.tail(40).cwiseAbs().maxCoeff(), s.rate_max * (1 + 1e-8));
   // The first interval delivers the torque (w_u dominates; the error at its end counts too).
   EXPECT_LE((k.F * x.segment(f.RateOffset(0), 4) - Vec3(0.3, -0.2, 0.1)).norm(), 3e-2);
-  // A second solve of the same formulation (ReOptimizeTNLP) gives the same answer.
   Eigen::VectorXd x2;
   EXPECT_EQ(solver->Solve(f, &x2).termination, Termination::kConverged);
-  EXPECT_LE((x2 - x).cwiseAbs().maxCoeff(), 1e-8);
+  EXPECT_LE((x2 - x).cwiseAbs().maxCoeff(), 1e-6);
+  // The solvers find the same minimum.
+  if (GetParam() != "ipopt" && HaveSolver("ipopt")) {
+    Eigen::VectorXd xi;
+    ASSERT_EQ(MakeFormulationSolver("ipopt", {})->Solve(f, &xi).termination,
+              Termination::kConverged);
+    double ji = 0, jx = 0;  // the same cost (SLSQP stops on a relative change, less tightly)
+    ASSERT_TRUE(f.Objective(xi, &ji, nullptr) && f.Objective(x, &jx, nullptr));
+    EXPECT_LE(std::abs(ji - jx), 1e-6 * std::max(1.0, std::abs(ji)));
+    EXPECT_LE((xi - x).cwiseAbs().maxCoeff(), 2e-2);
+  }
 }
+INSTANTIATE_TEST_SUITE_P(Compiled, MpcSolverTest, ::testing::Values("ipopt", "nlopt"));
 
 // One run of the law on a constant command from γ = 0 (the benchmark cases const-x/y/xy), with
 // the kinematics plant's Euler step and torque error (lib/src/sim/torque_simulation.cpp).
@@ -263,7 +279,7 @@ LawOptions MpcOptions(double K, double h, bool preview) {
 }
 
 TEST(MpcLaw, SolvesOncePerIntervalWithFiniteRates) {
-  if (!HaveIpopt()) GTEST_SKIP() << "Ipopt not compiled in";
+  if (!HaveSolver("ipopt")) GTEST_SKIP() << "Ipopt not compiled in";
   const RunStats st = RunConst(MpcOptions(5, 0.05, true), Vec3(1, 0, 0), 0.5, 0.5);
   EXPECT_EQ(st.solves, 10);
   EXPECT_EQ(st.fallbacks, 0);
@@ -286,7 +302,7 @@ double Median(std::vector<double> v) {
 }
 
 TEST(MpcLaw, DISABLED_ConstTorqueCases) {
-  if (!HaveIpopt()) GTEST_SKIP() << "Ipopt not compiled in";
+  if (!HaveSolver("ipopt")) GTEST_SKIP() << "Ipopt not compiled in";
   LawOptions o = MpcOptions(EnvOr("CMGLAB_MPC_K", 20), EnvOr("CMGLAB_MPC_H", 0.05),
                             EnvOr("CMGLAB_MPC_PREVIEW", 1) != 0);
   o.parameters["mpc.w_V"] = EnvOr("CMGLAB_MPC_WV", 1e-3);
@@ -298,6 +314,7 @@ TEST(MpcLaw, DISABLED_ConstTorqueCases) {
   o.parameters["mpc.discount"] = EnvOr("CMGLAB_MPC_DISCOUNT", 0.85);
   o.parameters["mpc.spread"] = EnvOr("CMGLAB_MPC_SPREAD", 1);
   if (const char* id = std::getenv("CMGLAB_MPC_INDEX")) o.index = IndexIdFromString(id);
+  if (const char* b = std::getenv("CMGLAB_MPC_BACKEND")) o.backend = b;
   if (const char* law = std::getenv("CMGLAB_MPC_LAW")) {  // a reference law, e.g. pinv
     o = LawOptions{};
     o.law = law;
