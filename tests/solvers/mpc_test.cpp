@@ -4,7 +4,9 @@
 //   - the sparsity structures (lower triangle, no duplicates) and bad settings;
 //   - every compiled formulation solver (Ipopt, NLopt) on an MPC problem (converged, feasible,
 //     within bounds, the same minimum);
-//   - the law through MakeSteeringLaw: one solve per interval, finite rates, preview vs hold;
+//   - the law through MakeSteeringLaw: one solve per interval, finite rates, preview vs hold,
+//     the plant's preview hook (RunTorqueGeneration), N = 4 and general paths, the fallback on a
+//     failed or non-finite solve;
 //   - DISABLED_ConstTorqueCases: the measurement of docs/solvers.md#the-mpc-law (run with
 //     --gtest_also_run_disabled_tests; CMGLAB_MPC_K, _H, _WV, _WR, _PREVIEW, _TRACK, _INDEX,
 //     _DURATION, _WU0, _DISCOUNT, _STARTS, _SPREAD, _NUDGE; CMGLAB_MPC_TRACE=1 prints every 25th
@@ -18,6 +20,8 @@
 #include <random>
 
 #include "cmglab/finite_difference.hpp"
+#include "cmglab/sim/torque_profile.hpp"
+#include "cmglab/sim/torque_simulation.hpp"
 #include "cmglab/solvers/registry.hpp"
 #include "cmglab/steering/law.hpp"
 #include "test_util.hpp"
@@ -288,6 +292,75 @@ TEST(MpcLaw, SolvesOncePerIntervalWithFiniteRates) {
   const RunStats hold = RunConst(MpcOptions(5, 0.05, false), Vec3(1, 0, 0), 0.5, 0.5);
   EXPECT_EQ(hold.solves, 10);  // constant command: preview and hold agree
   EXPECT_LE((hold.final_gamma - st.final_gamma).cwiseAbs().maxCoeff(), 1e-6);
+}
+
+// The kinematics plant hands its torque profile to the law (SteerWorkspace::command_preview):
+// with a time-varying command, preview and hold plan differently; the fixed-size and general
+// paths agree.
+TEST(MpcLaw, PlantPreviewReachesTheLaw) {
+  if (!HaveSolver("ipopt")) GTEST_SKIP() << "Ipopt not compiled in";
+  const Array a = MakePyramid(4, kPaperSkew);
+  TorqueRunOptions ro;
+  ro.duration = 0.3;
+  ro.record = false;
+  const Eigen::Vector4d g0 = Deg({10, -20, 30, 5});
+  auto run = [&](bool preview) {
+    const auto law = MakeSteeringLaw<4>(MpcOptions(5, 0.05, preview));
+    return RunTorqueGeneration<4>(*law, ArrayModel<4>(a), g0, TorqueProfile::Paper(), ro);
+  };
+  const TorqueRunResult p = run(true), h = run(false);
+  EXPECT_GT((p.stats.final_gamma - h.stats.final_gamma).cwiseAbs().maxCoeff(), 1e-9);
+  EXPECT_EQ(p.stats.solver_steps, 6);
+  EXPECT_EQ(p.stats.fallback_steps, 0);
+  const auto ld = MakeSteeringLaw<kDynamic>(MpcOptions(5, 0.05, true));
+  const TorqueRunResult d = RunTorqueGeneration<kDynamic>(
+      *ld, ArrayModel<kDynamic>(a), Eigen::VectorXd(g0), TorqueProfile::Paper(), ro);
+  EXPECT_LE((d.stats.final_gamma - p.stats.final_gamma).cwiseAbs().maxCoeff(), 1e-9);
+}
+
+// A stand-in solver that "converges" to NaN (or fails): the law falls back to the clipped
+// pseudo-inverse rates, counts it, and never outputs a NaN.
+class BadSolver final : public FormulationSolver {
+ public:
+  explicit BadSolver(bool nan) : nan_(nan) {}
+  const char* name() const override { return nan_ ? "mpctestnan" : "mpctestfail"; }
+  SolverSummary Solve(const Formulation& f, Eigen::VectorXd* x) override {
+    SolverSummary s;
+    s.termination = nan_ ? Termination::kConverged : Termination::kFailed;
+    x->setConstant(f.num_variables(), nan_ ? std::nan("") : 0.0);
+    return s;
+  }
+
+ private:
+  bool nan_;
+};
+
+TEST(MpcLaw, FailedOrNonFiniteSolvesFallBack) {
+  RegisterFormulationSolver("mpctestnan", [](const FormulationSolverOptions&) {
+    return std::make_unique<BadSolver>(true);
+  });
+  RegisterFormulationSolver("mpctestfail", [](const FormulationSolverOptions&) {
+    return std::make_unique<BadSolver>(false);
+  });
+  const ArrayModel<4> model(MakePyramid(4, kPaperSkew));
+  for (const char* backend : {"mpctestnan", "mpctestfail"}) {
+    LawOptions o = MpcOptions(3, 0.05, true);
+    o.backend = backend;
+    const auto law = MakeSteeringLaw<4>(o);
+    SteerWorkspace<4> ws;
+    SteerResult<4> r;
+    const Eigen::Vector4d g = Deg({10, -20, 30, 5});
+    const Vec3 u(3, 0, 0);  // beyond the rate bound: the fallback is scaled to it
+    for (int k = 0; k < 3; ++k) {
+      law->Compute(model, g, u, 0.01 * k, &ws, &r);
+      SCOPED_TRACE(std::string(backend) + " step " + std::to_string(k));
+      ASSERT_TRUE(r.rates.allFinite());
+      EXPECT_TRUE(r.diagnostics.fallback);
+      EXPECT_EQ(r.diagnostics.solver_used, k == 0);  // one solve per interval, failed or not
+      EXPECT_EQ(r.diagnostics.solver.fallback, k == 0);
+      EXPECT_LE(r.rates.cwiseAbs().maxCoeff(), 2.0 + 1e-12);
+    }
+  }
 }
 
 double EnvOr(const char* name, double fallback) {
