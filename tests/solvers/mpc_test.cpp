@@ -7,10 +7,7 @@
 //   - the law through MakeSteeringLaw: one solve per interval, finite rates, preview vs hold,
 //     the plant's preview hook (RunTorqueGeneration), N = 4 and general paths, the fallback on a
 //     failed or non-finite solve;
-//   - DISABLED_ConstTorqueCases: the measurement of docs/solvers.md#the-mpc-law (run with
-//     --gtest_also_run_disabled_tests; CMGLAB_MPC_K, _H, _WV, _WR, _PREVIEW, _TRACK, _INDEX,
-//     _DURATION, _WU0, _DISCOUNT, _STARTS, _SPREAD, _NUDGE; CMGLAB_MPC_TRACE=1 prints every 25th
-//     step; CMGLAB_MPC_BACKEND=nlopt another solver; CMGLAB_MPC_LAW=pinv another law).
+// The measurement of the law on const-x/y/xy is mpc_measure_test.cpp.
 #include "cmglab/steering/mpc.hpp"
 
 #include <gtest/gtest.h>
@@ -24,6 +21,7 @@
 #include "cmglab/sim/torque_simulation.hpp"
 #include "cmglab/solvers/registry.hpp"
 #include "cmglab/steering/law.hpp"
+#include "mpc_test_util.hpp"
 #include "test_util.hpp"
 
 namespace cmglab::test {
@@ -171,12 +169,6 @@ TEST(MpcFormulation, BadSettingsNameTheParameter) {
   ExpectThrowNaming([&] { MakeSteeringLaw<4>(o); }, "formulation solver");
 }
 
-bool HaveSolver(const std::string& name) {
-  solvers::RegisterAll();
-  const auto names = FormulationSolverNames();
-  return std::find(names.begin(), names.end(), name) != names.end();
-}
-
 // Every compiled formulation solver on one MPC problem: converged, feasible, within the bounds,
 // the first interval delivering the torque; a second solve of the same formulation agrees.
 class MpcSolverTest : public ::testing::TestWithParam<std::string> {};
@@ -215,72 +207,6 @@ TEST_P(MpcSolverTest, SolvesTheFormulation) {
   }
 }
 INSTANTIATE_TEST_SUITE_P(Compiled, MpcSolverTest, ::testing::Values("ipopt", "nlopt"));
-
-// One run of the law on a constant command from γ = 0 (the benchmark cases const-x/y/xy), with
-// the kinematics plant's Euler step and torque error (lib/src/sim/torque_simulation.cpp).
-struct RunStats {
-  double max_err = 0, rms_err = 0, min_sigma3 = 1e9;  // until t_end_error
-  double min_sigma3_all = 1e9, max_err_all = 0;
-  int solves = 0, fallbacks = 0;
-  std::vector<double> solve_us, iterations;
-  double window_max[3] = {0, 0, 0};  // max error over [0, 1), [1, 2), [2, t_end_error) s
-  Eigen::Vector4d final_gamma;
-};
-
-RunStats RunConst(const LawOptions& o, const Vec3& u, double duration, double t_end_error) {
-  const Array a = MakePyramid(4, std::acos(0.6));  // β = 53.13°
-  const ArrayModel<4> model(a);
-  const auto law = MakeSteeringLaw<4>(o);
-  SteerWorkspace<4> ws;
-  ws.command_preview = [u](double) { return u; };
-  SteerResult<4> r;
-  VecN<4> gamma = VecN<4>::Zero();
-  Kinematics<4> next;
-  RunStats st;
-  const double dt = 1e-3;
-  long counted = 0;
-  double sum = 0;
-  for (long k = 0; k < std::lround(duration / dt); ++k) {
-    const double t = k * dt;
-    law->Compute(model, gamma, u, t, &ws, &r);
-    EXPECT_TRUE(r.rates.allFinite());
-    const VecN<4> g1 = gamma + dt * r.rates;
-    ComputeKinematics(model, g1, &next);
-    const double err = (next.F * r.rates - u).norm(), s3 = ws.index_result.singular_values[2];
-    st.max_err_all = std::max(st.max_err_all, err);
-    st.min_sigma3_all = std::min(st.min_sigma3_all, s3);
-    if (t < t_end_error) {
-      st.max_err = std::max(st.max_err, err);
-      double& w = st.window_max[t < 1 ? 0 : t < 2 ? 1 : 2];
-      w = std::max(w, err);
-      st.min_sigma3 = std::min(st.min_sigma3, s3);
-      sum += err * err;
-      ++counted;
-    }
-    if (r.diagnostics.solver_used) {
-      ++st.solves;
-      st.solve_us.push_back(r.diagnostics.solver.time_us);
-      st.iterations.push_back(r.diagnostics.solver.iterations);
-    }
-    st.fallbacks += r.diagnostics.fallback;
-    if (std::getenv("CMGLAB_MPC_TRACE") && k % 25 == 0)
-      std::printf("trace t %.3f err %.4f sigma3 %.4f gamma_deg %.1f %.1f %.1f %.1f\n", t, err, s3,
-                  gamma[0] / kDeg, gamma[1] / kDeg, gamma[2] / kDeg, gamma[3] / kDeg);
-    gamma = g1;
-  }
-  st.rms_err = counted ? std::sqrt(sum / counted) : 0;
-  st.final_gamma = gamma;
-  return st;
-}
-
-LawOptions MpcOptions(double K, double h, bool preview) {
-  LawOptions o;
-  o.law = "mpc";
-  o.backend = "ipopt";
-  o.rate_limit = 2.0;
-  o.parameters = {{"mpc.K", K}, {"mpc.h", h}, {"mpc.preview", preview ? 1.0 : 0.0}};
-  return o;
-}
 
 TEST(MpcLaw, SolvesOncePerIntervalWithFiniteRates) {
   if (!HaveSolver("ipopt")) GTEST_SKIP() << "Ipopt not compiled in";
@@ -360,57 +286,6 @@ TEST(MpcLaw, FailedOrNonFiniteSolvesFallBack) {
       EXPECT_EQ(r.diagnostics.solver.fallback, k == 0);
       EXPECT_LE(r.rates.cwiseAbs().maxCoeff(), 2.0 + 1e-12);
     }
-  }
-}
-
-double EnvOr(const char* name, double fallback) {
-  const char* v = std::getenv(name);
-  return v ? std::atof(v) : fallback;
-}
-
-double Median(std::vector<double> v) {
-  if (v.empty()) return 0;
-  std::sort(v.begin(), v.end());
-  return v[v.size() / 2];
-}
-
-TEST(MpcLaw, DISABLED_ConstTorqueCases) {
-  if (!HaveSolver("ipopt")) GTEST_SKIP() << "Ipopt not compiled in";
-  LawOptions o = MpcOptions(EnvOr("CMGLAB_MPC_K", 20), EnvOr("CMGLAB_MPC_H", 0.05),
-                            EnvOr("CMGLAB_MPC_PREVIEW", 1) != 0);
-  o.parameters["mpc.w_V"] = EnvOr("CMGLAB_MPC_WV", 1e-3);
-  o.parameters["mpc.w_r"] = EnvOr("CMGLAB_MPC_WR", 1e-4);
-  o.parameters["mpc.track"] = EnvOr("CMGLAB_MPC_TRACK", 0);
-  o.parameters["mpc.nudge"] = EnvOr("CMGLAB_MPC_NUDGE", 0.1);
-  o.parameters["mpc.w_u0"] = EnvOr("CMGLAB_MPC_WU0", 1);
-  o.parameters["mpc.starts"] = EnvOr("CMGLAB_MPC_STARTS", 1);
-  o.parameters["mpc.discount"] = EnvOr("CMGLAB_MPC_DISCOUNT", 0.85);
-  o.parameters["mpc.spread"] = EnvOr("CMGLAB_MPC_SPREAD", 1);
-  if (const char* id = std::getenv("CMGLAB_MPC_INDEX")) o.index = IndexIdFromString(id);
-  if (const char* b = std::getenv("CMGLAB_MPC_BACKEND")) o.backend = b;
-  if (const char* law = std::getenv("CMGLAB_MPC_LAW")) {  // a reference law, e.g. pinv
-    o = LawOptions{};
-    o.law = law;
-    o.rate_limit = 2.0;
-  }
-  for (const auto& [name, u] :
-       std::vector<std::pair<std::string, Vec3>>{{"const-x", Vec3(1, 0, 0)},
-                                                 {"const-y", Vec3(0, 1, 0)},
-                                                 {"const-xy", Vec3(0.7071, 0.7071, 0)}}) {
-    const RunStats st = RunConst(o, u, EnvOr("CMGLAB_MPC_DURATION", 6.0), 3.2);
-    const double max_us =
-        st.solve_us.empty() ? 0 : *std::max_element(st.solve_us.begin(), st.solve_us.end());
-    std::printf(
-        "%s: until 3.2 s max err %.3g rms err %.3g min sigma3 %.3g (max err in [0,1) %.3g, "
-        "[1,2) %.3g, [2,3.2) %.3g) | whole run max err %.3g "
-        "min sigma3 %.3g | solves %d fallback steps %d | solve ms median %.2f max %.2f | "
-        "iterations median %.0f max %.0f | final gamma deg %.1f %.1f %.1f %.1f\n",
-        name.c_str(), st.max_err, st.rms_err, st.min_sigma3, st.window_max[0], st.window_max[1],
-        st.window_max[2], st.max_err_all, st.min_sigma3_all, st.solves, st.fallbacks,
-        Median(st.solve_us) / 1e3, max_us / 1e3, Median(st.iterations),
-        st.iterations.empty() ? 0.0 : *std::max_element(st.iterations.begin(), st.iterations.end()),
-        st.final_gamma[0] / kDeg, st.final_gamma[1] / kDeg, st.final_gamma[2] / kDeg,
-        st.final_gamma[3] / kDeg);
   }
 }
 
