@@ -181,6 +181,10 @@ BenchSettings ReadBench(const Config& cfg, const ExperimentContext& ctx) {
   const ConfigTable bd = root.Table("backends").Table("max_duration");
   for (const std::string& b : BackendTokens())
     if (bd.Has(b)) s.backend_duration[b] = bd.Number(b, std::nullopt, Range::Positive());
+  // A law's name caps that law's cases whatever their back-end (e.g. mpc, which solves an NLP
+  // over its horizon every h seconds).
+  for (const std::string& l : SteeringLawNames())
+    if (bd.Has(l)) s.backend_duration[l] = bd.Number(l, std::nullopt, Range::Positive());
   const ConfigTable sc = root.Table("scoring");
   bench::Scoring& k = s.scoring;
   k.trap_fraction = sc.Number("trap_fraction", k.trap_fraction, Range::Open(0, 1e308));
@@ -210,8 +214,11 @@ BenchSettings ReadBench(const Config& cfg, const ExperimentContext& ctx) {
 // One (case, law) run, capped at the law's back-end's max_duration.
 bench::Trace RunCase(const BenchSettings& s, const CaseSpec& c, const std::string& law_name,
                      const LawOptions& lo) {
-  const auto bdit = s.backend_duration.find(lo.backend);
-  const double cap = bdit == s.backend_duration.end() ? 0 : bdit->second;
+  double cap = 0;  // the smaller of the law's and the back-end's cap (0: none)
+  for (const std::string& key : {lo.law, lo.backend}) {
+    const auto it = s.backend_duration.find(key);
+    if (it != s.backend_duration.end()) cap = cap > 0 ? std::min(cap, it->second) : it->second;
+  }
   try {
     return bench::RunBenchCase(c, lo, cap);
   } catch (const std::invalid_argument& e) {

@@ -205,7 +205,7 @@ void Scorecard::EndSuite(const std::vector<std::string>& skipped,
     for (const auto& k : skipped) md_ << "- " << k << "\n";
   }
   for (const auto& [b, d] : backend_duration)
-    md_ << "\nLaws of back-end " << b << " run at most " << d
+    md_ << "\nCases of " << b << " (back-end or law) run at most " << d
         << " s of each case (horizon column).\n";
 }
 

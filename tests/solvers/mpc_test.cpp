@@ -7,7 +7,8 @@
 //   - the law through MakeSteeringLaw: one solve per interval, finite rates, preview vs hold,
 //     the plant's preview hook (RunTorqueGeneration), N = 4 and general paths, the fallback on a
 //     failed or non-finite solve;
-// The measurement of the law on const-x/y/xy is mpc_measure_test.cpp.
+// The measurement of the law on const-x/y/xy is the steering benchmark suite's trap table
+// (experiments/steering_benchmarks.toml, docs/benchmarks.md#traps).
 #include "cmglab/steering/mpc.hpp"
 
 #include <gtest/gtest.h>

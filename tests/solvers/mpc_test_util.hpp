@@ -1,4 +1,4 @@
-// Helpers of the mpc tests (mpc_test.cpp, mpc_measure_test.cpp): whether a formulation solver is
+// Helpers of the mpc tests (mpc_test.cpp): whether a formulation solver is
 // compiled in, the law's options, and one run on a constant command from γ = 0 (the benchmark
 // cases const-x/y/xy) with the kinematics plant's Euler step and torque error.
 #pragma once
@@ -70,9 +70,6 @@ inline RunStats RunConst(const LawOptions& o, const Vec3& u, double duration, do
       st.iterations.push_back(r.diagnostics.solver.iterations);
     }
     st.fallbacks += r.diagnostics.fallback;
-    if (std::getenv("CMGLAB_MPC_TRACE") && k % 25 == 0)
-      std::printf("trace t %.3f err %.4f sigma3 %.4f gamma_deg %.1f %.1f %.1f %.1f\n", t, err, s3,
-                  gamma[0] / kDeg, gamma[1] / kDeg, gamma[2] / kDeg, gamma[3] / kDeg);
     gamma = g1;
   }
   st.rms_err = counted ? std::sqrt(sum / counted) : 0;
