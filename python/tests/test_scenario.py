@@ -176,3 +176,22 @@ def test_runs_in_threads_equal_sequential_runs():
     for o in out:
         assert np.array_equal(o.summary["final_gamma"], ref.summary["final_gamma"])
         assert np.array_equal(o.series["attitude_error_deg"], ref.series["attitude_error_deg"])
+
+
+def test_mpc_law_from_python_previews_the_scenarios_command():
+    # Receding-horizon steering (docs/solvers.md#the-mpc-law) by keywords and by case name: the
+    # same law, the same bits; with the scenario's varying u^c the preview (the profile at
+    # t + jh) changes the run against the held command.
+    if "ipopt" not in cmglab.backend_names():
+        pytest.skip("Ipopt not compiled in")
+    law = cmglab.SteeringLaw("mpc", backend="ipopt", K=10, h=0.05, preview=1)
+    by_keywords = cmglab.run_scenario("gimbal_kinematics", law=law, duration=0.5)
+    by_name = cmglab.run_scenario("gimbal_kinematics", law="mpc-k10-preview-ipopt", duration=0.5)
+    held = cmglab.run_scenario("gimbal_kinematics", law="mpc-k10-hold-ipopt", duration=0.5)
+    assert np.array_equal(by_keywords.summary["final_gamma"], by_name.summary["final_gamma"])
+    assert not np.array_equal(by_name.summary["final_gamma"], held.summary["final_gamma"])
+    for run in (by_name, held):
+        assert np.isfinite(run.summary["max_torque_error"])
+        assert run.summary["fallback_steps"] == 0
+    with pytest.raises(ValueError, match="mpc.K"):
+        cmglab.SteeringLaw("mpc", backend="ipopt", K=0)
