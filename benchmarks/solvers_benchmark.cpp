@@ -12,14 +12,22 @@
 // (index, derivatives, null-space basis); counters: solve_us = the back-end's Solve alone
 // (SolverSummary::time_us), iterations per solve, fallbacks per step.
 //
+//
+// BM_MpcSolve/<solver>/K<K>: one warm-started solve of the receding-horizon law (`mpc`, h = 0.05 s,
+// V3, the paper's u^c previewed; docs/solvers.md#the-mpc-law) per iteration: the law runs its own
+// closed loop, one interval h per iteration (γ += h γ̇, t += h), so every Compute solves once,
+// from the shifted plan of the solve before. Counters: solve_us (the solver alone), iterations.
+//
 //   solvers_benchmark --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <string>
 #include <vector>
 
+#include "cmglab/sim/torque_profile.hpp"
 #include "cmglab/sim/torque_simulation.hpp"
 #include "cmglab/solvers/registry.hpp"
+#include "cmglab/steering/formulation.hpp"
 #include "cmglab/steering/solver.hpp"
 
 namespace {
@@ -97,6 +105,33 @@ void BM_Backend(benchmark::State& state, std::string backend, ProblemKind proble
   RunSteps(state, *law);
 }
 
+void BM_MpcSolve(benchmark::State& state, std::string solver, int K) {
+  cmglab::LawOptions o;
+  o.law = "mpc";
+  o.backend = solver;
+  o.parameters = {{"mpc.K", double(K)}, {"mpc.h", 0.05}, {"mpc.preview", 1.0}};
+  const auto law = cmglab::MakeSteeringLaw<4>(o);
+  const cmglab::ArrayModel<4> model(cmglab::MakePyramid(4, cmglab::kDefaultSkew));
+  const cmglab::TorqueProfile profile = cmglab::TorqueProfile::Paper();
+  cmglab::SteerWorkspace<4> ws;
+  ws.command_preview = [&profile](double t) { return profile(t); };
+  cmglab::SteerResult<4> r;
+  cmglab::VecN<4> gamma = cmglab::VecN<4>::Zero();
+  double t = 0, solve_us = 0, iterations = 0, solves = 0;
+  for (auto _ : state) {
+    law->Compute(model, gamma, profile(t), t, &ws, &r);
+    benchmark::DoNotOptimize(r.rates.data());
+    gamma += 0.05 * r.rates;
+    t += 0.05;
+    solves += r.diagnostics.solver_used;
+    solve_us += r.diagnostics.solver.time_us;
+    iterations += r.diagnostics.solver.iterations;
+  }
+  state.counters["solve_us"] = benchmark::Counter(solve_us, benchmark::Counter::kAvgIterations);
+  state.counters["iterations"] = benchmark::Counter(iterations, benchmark::Counter::kAvgIterations);
+  state.counters["solves"] = benchmark::Counter(solves, benchmark::Counter::kAvgIterations);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -114,6 +149,12 @@ int main(int argc, char** argv) {
       }
     }
   }
+  cmglab::solvers::RegisterAll();
+  for (const std::string& f : cmglab::FormulationSolverNames())
+    for (int K : {5, 10, 20, 40})
+      benchmark::RegisterBenchmark(("BM_MpcSolve/" + f + "/K" + std::to_string(K)).c_str(),
+                                   BM_MpcSolve, f, K)
+          ->Unit(benchmark::kMillisecond);
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -56,8 +56,13 @@ std::vector<std::string> ScorecardHeader() {
           "max_torque_error_inside",
           "rms_torque_error_inside",
           "min_sigma3_inside",
+          "solves",
+          "iterations_median",
+          "iterations_max",
           "final_gamma_deg",
-          "wall_ms"};
+          "wall_ms",
+          "solve_us_median",
+          "solve_us_max"};
 }
 
 // Final gimbal angles in degrees, 3 decimals, separated by ';'.
@@ -82,6 +87,12 @@ std::string TrapOutcome(const ScoreRow& r) {
 // Times to the ms, other figures to 4 decimals; negative (not known) as empty.
 std::string Seconds(double t) { return t < 0 ? "" : Round(t, 3); }
 std::string Figure(double x) { return x < 0 ? "" : Round(x, 4); }
+// "median / max ms (median / max iterations)" of a row's solves; "" for a law that solves nothing.
+std::string SolveFigures(const ScoreRow& r) {
+  if (r.solves == 0) return "";
+  return Round(r.solve_us_median / 1e3, 2) + " / " + Round(r.solve_us_max / 1e3, 2) + " (" +
+         Num(r.iterations_median) + " / " + Num(r.iterations_max) + ")";
+}
 
 }  // namespace
 
@@ -130,8 +141,13 @@ void Scorecard::AddRow(const CaseSpec& c, const std::string& law, const ScoreRow
                  Num(r.max_torque_error_inside, true),
                  Num(r.rms_torque_error_inside, true),
                  Num(r.min_sigma3_inside, true),
+                 std::to_string(r.solves),
+                 Num(r.iterations_median, true),
+                 Num(r.iterations_max, true),
                  fg,
-                 Round(1e3 * r.seconds, 1)});
+                 Round(1e3 * r.seconds, 1),
+                 r.solves ? Round(r.solve_us_median, 1) : "",
+                 r.solves ? Round(r.solve_us_max, 1) : ""});
   md_rows_.push_back({law, r.trapped ? "**1**" : "0",
                       Num(r.first_singular_time, true) == "" ? "" : Round(r.first_singular_time, 3),
                       r.first_singular_type, r.escape_time < 0 ? "" : Round(r.escape_time, 3),
@@ -168,7 +184,9 @@ void Scorecard::WriteTrapTable() {
       << "(s): torque lost beyond it, which no law avoids. The last three figures are taken "
       << "until the commanded momentum first reaches " << 100 * scoring_.envelope_fraction
       << " % of the envelope. us/step: wall time per step on the machine that ran it (not "
-      << "reproducible). Definitions: docs/benchmarks.md#traps.\n";
+      << "reproducible); solve: the law's optimisation solves (a solver back-end's every step, "
+      << "mpc's every interval), wall time and iterations. Definitions: "
+      << "docs/benchmarks.md#traps.\n";
   for (const std::string& name : trap_cases_) {
     const auto it = trap_rows_.find(name);
     if (it == trap_rows_.end() || it->second.empty()) continue;
@@ -187,13 +205,14 @@ void Scorecard::WriteTrapTable() {
                       Seconds(r.escape_time), Round(r.trapped_time, 3), Round(r.lost_time, 3),
                       Seconds(r.saturated_time), Figure(r.max_torque_error_inside),
                       Figure(r.rms_torque_error_inside), Figure(r.min_sigma3_inside),
-                      Round(1e6 * r.seconds / steps, 2)});
+                      Round(1e6 * r.seconds / steps, 2), SolveFigures(r)});
     }
     const std::string pct = FormatNumber(100 * scoring_.envelope_fraction) + " %";
-    md_ << MarkdownTable({"law", "outcome", "first singular (s)", "type", "escape (s)",
-                          "trapped (s)", "lost (s)", "saturated (s)", "max err to " + pct,
-                          "rms err to " + pct, "min sigma3 to " + pct, "us/step"},
-                         rows);
+    md_ << MarkdownTable(
+        {"law", "outcome", "first singular (s)", "type", "escape (s)", "trapped (s)", "lost (s)",
+         "saturated (s)", "max err to " + pct, "rms err to " + pct, "min sigma3 to " + pct,
+         "us/step", "solve ms (iterations), median / max"},
+        rows);
   }
 }
 

@@ -18,6 +18,7 @@
 #include <random>
 
 #include "cmglab/finite_difference.hpp"
+#include "cmglab/sim/scenario.hpp"
 #include "cmglab/sim/torque_profile.hpp"
 #include "cmglab/sim/torque_simulation.hpp"
 #include "cmglab/solvers/registry.hpp"
@@ -288,6 +289,35 @@ TEST(MpcLaw, FailedOrNonFiniteSolvesFallBack) {
       EXPECT_LE(r.rates.cwiseAbs().maxCoeff(), 2.0 + 1e-12);
     }
   }
+}
+
+}  // namespace
+}  // namespace cmglab::test
+
+namespace cmglab::test {
+namespace {
+
+// The scenario summary counts a law's solves (mpc: one per interval h) with the median and
+// largest time and iterations; an analytic law has none (−1), and a back-end law one per step.
+TEST(MpcLaw, ScenarioSummaryCountsTheSolves) {
+  if (!HaveSolver("ipopt")) GTEST_SKIP() << "Ipopt not compiled in";
+  Scenario s = PaperTorqueScenario();
+  s.duration = 0.3;
+  s.law = MpcOptions(5, 0.05, true);
+  const ScenarioResult mpc = RunScenario(s);
+  EXPECT_EQ(mpc.summary.solves, 6);  // t = 0, 0.05, …, 0.25
+  EXPECT_GT(mpc.summary.solve_us_median, 0);
+  EXPECT_LE(mpc.summary.solve_us_median, mpc.summary.solve_us_max);
+  EXPECT_GE(mpc.summary.iterations_median, 1);
+  EXPECT_LE(mpc.summary.iterations_median, mpc.summary.iterations_max);
+  s.law = LawOptions{};
+  s.law.law = "lee";
+  const ScenarioResult analytic = RunScenario(s);
+  EXPECT_EQ(analytic.summary.solves, 0);
+  EXPECT_EQ(analytic.summary.solve_us_median, -1);
+  EXPECT_EQ(analytic.summary.iterations_max, -1);
+  s.law.backend = "ipopt";
+  EXPECT_EQ(RunScenario(s).summary.solves, 300);  // eq. (8) every step of Δt = 1 ms
 }
 
 }  // namespace

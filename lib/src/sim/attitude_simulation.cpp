@@ -269,6 +269,7 @@ AttitudeRunResult RunAttitudeManeuver(const SteeringLaw<N>& law, const Spacecraf
     rates = r.rates;
     const bool limited = LimitRates<N>(o, &rates);
     st.fallback_steps += r.diagnostics.fallback || r.diagnostics.solver.fallback;
+    st.solves.Add(r.diagnostics.solver_used, r.diagnostics.solver);
     AdvanceIntegral(o, AttitudeErrorVector(s.q, o.q_target), &integral, &integral_reset);
     if (o.record) RecordRow<N>(t, u, att_deg, drift, s, rates, &ser);
     // 4: RK4 over the step with the command held.

@@ -36,9 +36,28 @@ void FillSigma3(const Array& array, ScenarioSeries* s) {
 
 // The summary fields every plant's statistics have under the same name; the torque error (max,
 // rms) in units of the rotor momentum per second.
+// Median (the mean of the two middle values for an even count) and maximum of v; v is reordered.
+template <class T>
+void MedianAndMax(std::vector<T> v, double* median, double* max) {
+  const size_t n = v.size(), mid = n / 2;
+  std::nth_element(v.begin(), v.begin() + mid, v.end());
+  double m = v[mid];
+  if (n % 2 == 0) m = 0.5 * (m + *std::max_element(v.begin(), v.begin() + mid));
+  *median = m;
+  *max = *std::max_element(v.begin(), v.end());
+}
+
+void SummariseSolves(const SolveRecord& r, ScenarioSummary* m) {
+  m->solves = static_cast<long>(r.time_us.size());
+  if (r.time_us.empty()) return;
+  MedianAndMax(r.time_us, &m->solve_us_median, &m->solve_us_max);
+  MedianAndMax(r.iterations, &m->iterations_median, &m->iterations_max);
+}
+
 template <class Stats>
 void Summarise(const Stats& st, double max_torque_error, double rms_torque_error,
                ScenarioSummary* m) {
+  SummariseSolves(st.solves, m);
   m->steps = st.steps;
   m->max_torque_error = max_torque_error;
   m->rms_torque_error = rms_torque_error;

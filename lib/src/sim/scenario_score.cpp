@@ -153,6 +153,11 @@ ScenarioScore ScoreScenario(const Array& array, const ScenarioResult& run, doubl
   r.max_torque_error = run.summary.max_torque_error;
   r.rms_torque_error = run.summary.rms_torque_error;
   r.fallback_steps = run.summary.fallback_steps;
+  r.solves = run.summary.solves;
+  r.solve_us_median = run.summary.solve_us_median;
+  r.solve_us_max = run.summary.solve_us_max;
+  r.iterations_median = run.summary.iterations_median;
+  r.iterations_max = run.summary.iterations_max;
   r.final_gamma = run.summary.final_gamma;
   r.seconds = run.summary.seconds;
   const size_t rows = tr.t.size();

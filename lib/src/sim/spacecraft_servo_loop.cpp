@@ -188,6 +188,7 @@ SpacecraftRunResult RunServoRateControl(const SteeringLaw<N>& law, const Spacecr
     stats.Add(k, t, dt, o.start_window, cond, rate_norm, err, torque_err, hw, L, &s);
     if (stage.law_ran) {
       s.fallback_steps += r.diagnostics.fallback;
+      s.solves.Add(r.diagnostics.solver_used, r.diagnostics.solver);
       s.b_indefinite_steps += r.diagnostics.b_indefinite;
       s.rate_limited_steps += r.diagnostics.rate_limited;
     }

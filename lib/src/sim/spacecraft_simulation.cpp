@@ -209,6 +209,7 @@ SpacecraftRunResult RunRateControl(const SteeringLaw<N>& law, const SpacecraftMo
     const double L = AngularMomentum(m, ws.state, omega, e1.rates).norm();
     stats.Add(k, t, dt, o.start_window, cond, rate_norm, err, torque_err, hw, L, &s);
     s.fallback_steps += r.diagnostics.fallback;
+    s.solves.Add(r.diagnostics.solver_used, r.diagnostics.solver);
     s.b_indefinite_steps += r.diagnostics.b_indefinite;
     s.rate_limited_steps += r.diagnostics.rate_limited;
     if (o.record)

@@ -46,6 +46,7 @@ inline void CountDiagnostics(const SteerDiagnostics& d, TorqueRunStats* s) {
   s->fallback_steps += d.fallback || d.solver.fallback;
   s->solver_steps += d.solver_used;
   s->solver_fallback_steps += d.solver.fallback;
+  s->solves.Add(d.solver_used, d.solver);
   s->solver_time_us += d.solver.time_us;
   if (d.solver_used && std::isfinite(d.solver.analytic_deviation))
     s->max_solver_deviation = std::max(s->max_solver_deviation, d.solver.analytic_deviation);

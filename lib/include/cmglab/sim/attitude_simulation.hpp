@@ -34,8 +34,8 @@
 #include <vector>
 
 #include "cmglab/dynamics/gimbal_servo.hpp"
-#include "cmglab/dynamics/rk4_substeps.hpp"
 #include "cmglab/dynamics/quaternion_feedback.hpp"
+#include "cmglab/dynamics/rk4_substeps.hpp"
 #include "cmglab/steering/law.hpp"
 
 namespace cmglab {
@@ -94,6 +94,7 @@ struct AttitudeSeries {
 };
 
 struct AttitudeRunStats {
+  SolveRecord solves;  // per solve of a solver law: wall time, iterations
   long steps = 0;
   double max_torque_error = 0, rms_torque_error = 0;  // units of h0 per second
   double max_rate = 0;                                // max_k,i |γ̇_i| (rad/s)

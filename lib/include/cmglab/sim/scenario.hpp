@@ -131,6 +131,11 @@ struct ScenarioSummary {
   // k = 0…steps).
   double max_torque_error = 0, rms_torque_error = 0;
   long fallback_steps = 0;
+  // The steps whose law solved an optimisation problem (a solver back-end, mpc), the median and
+  // largest wall time of a solve (µs; not bit-reproducible) and the median and largest iteration
+  // count; −1 without any solve.
+  long solves = 0;
+  double solve_us_median = -1, solve_us_max = -1, iterations_median = -1, iterations_max = -1;
   // Relative angular-momentum drift (the plant's definition); absent for the kinematics plant,
   // which has no momentum.
   std::optional<double> momentum_drift;

@@ -156,6 +156,7 @@ struct SpacecraftSeries {
 
 // Statistics over the rows k = 0…steps.
 struct SpacecraftRunStats {
+  SolveRecord solves;  // per solve of a solver law: wall time, iterations
   long steps = 0;
   long law_evaluations = 0;
   double max_condition_number = 0, mean_condition_number = 0;  // finite values only

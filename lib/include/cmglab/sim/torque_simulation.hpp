@@ -43,6 +43,7 @@ struct TorqueSample {
 
 // Per-run statistics over every step (not only the samples).
 struct TorqueRunStats {
+  SolveRecord solves;  // per solve of a solver law: wall time, iterations
   long steps = 0;
   double max_torque_error = 0, rms_torque_error = 0;
   double max_condition_number = 0, mean_condition_number = 0;

@@ -9,6 +9,7 @@
 #include <limits>
 #include <string>
 #include <string_view>
+#include <vector>
 
 namespace cmglab {
 
@@ -47,6 +48,19 @@ struct SolverSummary {
   // The eq. (7) rates replaced the solver's: it did not converge, threw or returned non-finite
   // rates. The run goes on with the analytic law for this step.
   bool fallback = false;
+};
+
+// The solves of one run: a plant appends the wall time and iteration count of every step whose law
+// solved an optimisation problem (SteerDiagnostics::solver_used), for the medians and maxima of
+// the scenario summary. Empty for the analytic laws (nothing is allocated for them).
+struct SolveRecord {
+  std::vector<double> time_us;
+  std::vector<int> iterations;
+  void Add(bool solved, const SolverSummary& s) {
+    if (!solved) return;
+    time_us.push_back(s.time_us);
+    iterations.push_back(s.iterations);
+  }
 };
 
 }  // namespace cmglab
