@@ -11,10 +11,13 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Cholesky>
+#include <algorithm>
 #include <string>
+#include <vector>
 
 #include "case_name.hpp"
 #include "cmglab/indices/limiter.hpp"
+#include "cmglab/solvers/registry.hpp"
 #include "config.hpp"
 #include "experiment.hpp"
 #include "index_derivative_suite.hpp"
@@ -184,6 +187,18 @@ TEST(RegistryExtension, CaseNamesParse) {
   EXPECT_THROW(ParseCaseName("mpc-k0-hold-ipopt", {}), std::invalid_argument);
   EXPECT_THROW(ParseCaseName("lee-k20", {}), std::invalid_argument);  // mpc's tokens only
   EXPECT_THROW(ParseCaseName("pinv-preview", {}), std::invalid_argument);
+  // mpc needs a back-end that solves formulations: none, or a compiled one without a formulation
+  // adapter (Ceres), is an error when the name is read, naming the ones that do.
+  EXPECT_THROW(ParseCaseName("mpc-k5-hold", {}), std::invalid_argument);
+  const std::vector<std::string> compiled = solvers::CompiledBackends();
+  if (std::find(compiled.begin(), compiled.end(), "ceres") != compiled.end()) {
+    try {
+      ParseCaseName("mpc-k5-hold-ceres", {});
+      ADD_FAILURE() << "mpc with ceres accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("not 'ceres'"), std::string::npos) << e.what();
+    }
+  }
   // A law made from a parsed case runs (the lee law on VT here).
   const auto law = MakeSteeringLaw<4>(lee);
   const ArrayModel<4> model(MakePyramid(4, kPaperSkew));

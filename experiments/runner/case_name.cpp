@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cmglab/solvers/registry.hpp"
+#include "cmglab/steering/formulation.hpp"
 
 namespace cmglab {
 
@@ -58,6 +59,24 @@ std::string CaseNameRule() {
          "; back-ends: " + JoinNames(BackendTokens());
 }
 
+namespace {
+// A law that solves a formulation (mpc) names a back-end that can: a compiled back-end without a
+// formulation adapter (ceres) or none at all is an error here, before anything runs; one that is
+// not compiled in is left to the experiment's skip rule.
+void CheckFormulationBackend(const std::string& name, const LawOptions& o) {
+  solvers::RegisterAll();
+  const std::vector<std::string> f = FormulationSolverNames();
+  const std::vector<std::string> compiled = SteeringBackendNames();
+  const bool is_compiled = std::find(compiled.begin(), compiled.end(), o.backend) != compiled.end();
+  if (std::find(f.begin(), f.end(), o.backend) != f.end() ||
+      (!is_compiled && o.backend != "analytic"))
+    return;
+  throw std::invalid_argument(
+      "case '" + name + "': law '" + o.law + "' needs a back-end that solves formulations (" +
+      (f.empty() ? std::string("none compiled in") : JoinNames(f)) + "), not '" + o.backend + "'");
+}
+}  // namespace
+
 LawOptions ParseCaseName(const std::string& name, const LawOptions& defaults) {
   std::vector<std::string> tokens;
   std::stringstream ss(name);
@@ -95,6 +114,7 @@ LawOptions ParseCaseName(const std::string& name, const LawOptions& defaults) {
                                   "' (rule: " + CaseNameRule() + ")");
     }
   }
+  if (law->takes_backend) CheckFormulationBackend(name, o);
   if (!law->uses_index_derivatives && (o.limiter_threshold > 0 || o.b_eigenvalue_floor))
     throw std::invalid_argument("case '" + name +
                                 "': -th and -floor apply to a law that steers "

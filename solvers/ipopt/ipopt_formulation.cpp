@@ -139,7 +139,11 @@ class IpoptFormulationSolver final : public FormulationSolver {
     const bool ok = opt->SetIntegerValue("print_level", 0) && opt->SetStringValue("sb", "yes") &&
                     opt->SetIntegerValue("max_iter", o.max_iterations) &&
                     opt->SetNumericValue("tol", o.tolerance) &&
-                    opt->SetNumericValue("constr_viol_tol", o.constraint_tolerance);
+                    opt->SetNumericValue("constr_viol_tol", o.constraint_tolerance) &&
+                    // MUMPS' default 1000 % workspace margin: allocating it cost more than the
+                    // factorisations of an mpc solve (callgrind, docs/solvers.md#the-mpc-law);
+                    // Ipopt enlarges the workspace itself if MUMPS asks for more.
+                    opt->SetIntegerValue("mumps_mem_percent", 5);
     std::istringstream no_options_file;  // Initialize() would read ./ipopt.opt
     if (!ok || app_->Initialize(no_options_file) != Ipopt::Solve_Succeeded)
       throw std::runtime_error("ipopt formulation solver: setting Ipopt's options failed");
@@ -160,6 +164,9 @@ class IpoptFormulationSolver final : public FormulationSolver {
     std::lock_guard<std::mutex> lock(g_ipopt_mutex);
     auto opt = app_->Options();
     opt->SetStringValue("jac_c_constant", f.LinearConstraints() ? "yes" : "no");
+    // With linear constraints the first Newton step gives the multipliers: Ipopt's least-squares
+    // estimate (one more factorisation, 14 % of an mpc solve) is skipped, as for eq. (8).
+    opt->SetNumericValue("constr_mult_init_max", f.LinearConstraints() ? 0.0 : 1000.0);
     nlp_->Begin(&f);
     // Same structure as the last solve: keep Ipopt's algorithm objects.
     const Shape shape{&f, f.num_variables(), f.num_constraints(), f.JacobianStructure().size(),
