@@ -295,7 +295,8 @@ ScenarioResult ConstantTorqueRun(const Vec3& axis, double lost_from) {
 // 0.0095 (k + 1) / 3.2 along each axis.
 TEST(ScenarioScore, CommandedMomentumRatioAlongTheAxes) {
   const Array pyr = MakePyramid(4, std::acos(0.6));
-  for (const Vec3& axis : {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()}) {
+  const Vec3 axes[] = {Vec3::UnitX(), Vec3::UnitY(), Vec3::UnitZ()};
+  for (const Vec3& axis : axes) {
     const std::vector<double> ratio = CommandedMomentumRatio(pyr, ConstantTorqueRun(axis, 9), 0.01);
     ASSERT_EQ(ratio.size(), 600u);
     for (size_t k : {0u, 100u, 319u, 599u})
