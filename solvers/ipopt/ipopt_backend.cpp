@@ -10,7 +10,7 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "ipopt_mutex.hpp"
+#include "ipopt_common.hpp"
 
 namespace cmglab::solvers {
 
@@ -115,26 +115,6 @@ class SteeringTnlp final : public Ipopt::TNLP {
   MatN<N> hessian_;
 };
 
-Termination FromIpopt(Ipopt::ApplicationReturnStatus status) {
-  switch (status) {
-    case Ipopt::Solve_Succeeded:
-      return Termination::kConverged;
-    case Ipopt::Maximum_Iterations_Exceeded:
-    case Ipopt::Maximum_CpuTime_Exceeded:
-      return Termination::kMaxIterations;
-    case Ipopt::Invalid_Number_Detected:
-      return Termination::kNonFinite;
-    case Ipopt::Infeasible_Problem_Detected:
-    case Ipopt::Not_Enough_Degrees_Of_Freedom:
-      return Termination::kInfeasible;
-    case Ipopt::NonIpopt_Exception_Thrown:
-    case Ipopt::Unrecoverable_Exception:
-      return Termination::kException;
-    default:
-      return Termination::kFailed;
-  }
-}
-
 // Ipopt 3.11 with Debian's sequential MUMPS keeps process-wide state (MUMPS' Fortran module
 // variables): two set-ups, solves or tear-downs at once corrupt it (a Monte Carlo sweep with an
 // Ipopt case on two threads died in MUMPS with "Attempt to DEALLOCATE unallocated 'load_flops'").
@@ -215,5 +195,26 @@ class IpoptBackend final : public SolverBackend<N> {
 std::mutex g_ipopt_mutex;
 
 CMGLAB_DEFINE_SOLVER_BACKEND(MakeIpoptBackend, IpoptBackend)
+
+Termination FromIpopt(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+      return Termination::kConverged;
+    case Ipopt::Maximum_Iterations_Exceeded:
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return Termination::kMaxIterations;
+    case Ipopt::Invalid_Number_Detected:
+      return Termination::kNonFinite;
+    case Ipopt::Infeasible_Problem_Detected:
+    case Ipopt::Not_Enough_Degrees_Of_Freedom:
+      return Termination::kInfeasible;
+    case Ipopt::NonIpopt_Exception_Thrown:
+    case Ipopt::Unrecoverable_Exception:
+      return Termination::kException;
+    default:
+      return Termination::kFailed;
+  }
+}
 
 }  // namespace cmglab::solvers

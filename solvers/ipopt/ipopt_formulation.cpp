@@ -9,7 +9,7 @@
 #include <stdexcept>
 
 #include "ipopt_backend.hpp"
-#include "ipopt_mutex.hpp"
+#include "ipopt_common.hpp"
 
 namespace cmglab::solvers {
 
@@ -104,27 +104,6 @@ class FormulationTnlp final : public Ipopt::TNLP {
   Vec solution_, gradient_, constraints_, multipliers_;
 };
 
-Termination FormulationTermination(Ipopt::ApplicationReturnStatus status) {
-  switch (status) {
-    case Ipopt::Solve_Succeeded:
-    case Ipopt::Solved_To_Acceptable_Level:
-      return Termination::kConverged;
-    case Ipopt::Maximum_Iterations_Exceeded:
-    case Ipopt::Maximum_CpuTime_Exceeded:
-      return Termination::kMaxIterations;
-    case Ipopt::Invalid_Number_Detected:
-      return Termination::kNonFinite;
-    case Ipopt::Infeasible_Problem_Detected:
-    case Ipopt::Not_Enough_Degrees_Of_Freedom:
-      return Termination::kInfeasible;
-    case Ipopt::NonIpopt_Exception_Thrown:
-    case Ipopt::Unrecoverable_Exception:
-      return Termination::kException;
-    default:
-      return Termination::kFailed;
-  }
-}
-
 class IpoptFormulationSolver final : public FormulationSolver {
  public:
   explicit IpoptFormulationSolver(const FormulationSolverOptions& o) {
@@ -176,7 +155,7 @@ class IpoptFormulationSolver final : public FormulationSolver {
     shape_ = shape;
     nlp_->End();
     SolverSummary s;
-    s.termination = FormulationTermination(status);
+    s.termination = FromIpopt(status);
     const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
     s.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
     *x = nlp_->solution();
