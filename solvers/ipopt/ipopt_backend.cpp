@@ -176,7 +176,7 @@ class IpoptBackend final : public SolverBackend<N> {
     solved_n_ = n;
     nlp_->End();
     SolverSummary s;
-    s.termination = FromIpopt(status);
+    s.termination = FromIpopt(status, false);
     const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
     s.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
     *rates = nlp_->solution();
@@ -196,11 +196,12 @@ std::mutex g_ipopt_mutex;
 
 CMGLAB_DEFINE_SOLVER_BACKEND(MakeIpoptBackend, IpoptBackend)
 
-Termination FromIpopt(Ipopt::ApplicationReturnStatus status) {
+Termination FromIpopt(Ipopt::ApplicationReturnStatus status, bool acceptable_converges) {
   switch (status) {
     case Ipopt::Solve_Succeeded:
-    case Ipopt::Solved_To_Acceptable_Level:
       return Termination::kConverged;
+    case Ipopt::Solved_To_Acceptable_Level:
+      return acceptable_converges ? Termination::kConverged : Termination::kFailed;
     case Ipopt::Maximum_Iterations_Exceeded:
     case Ipopt::Maximum_CpuTime_Exceeded:
       return Termination::kMaxIterations;

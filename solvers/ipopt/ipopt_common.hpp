@@ -12,10 +12,10 @@ namespace cmglab::solvers {
 
 extern std::mutex g_ipopt_mutex;
 
-// Solve_Succeeded and Solved_To_Acceptable_Level (which the eq. (8) adapter never gets: it sets
-// acceptable_iter = 0) are kConverged; iteration or time limits kMaxIterations; an invalid number
-// kNonFinite; infeasibility or too few degrees of freedom kInfeasible; exceptions kException; the
-// rest kFailed.
-Termination FromIpopt(Ipopt::ApplicationReturnStatus status);
+// Solve_Succeeded is kConverged, and Solved_To_Acceptable_Level too if `acceptable_converges`
+// (the formulation adapter; the eq. (8) adapter treats it as a failure, so that SolverLaw falls
+// back to eq. (7)); iteration or time limits kMaxIterations; an invalid number kNonFinite;
+// infeasibility or too few degrees of freedom kInfeasible; exceptions kException; the rest kFailed.
+Termination FromIpopt(Ipopt::ApplicationReturnStatus status, bool acceptable_converges);
 
 }  // namespace cmglab::solvers

@@ -155,7 +155,7 @@ class IpoptFormulationSolver final : public FormulationSolver {
     shape_ = shape;
     nlp_->End();
     SolverSummary s;
-    s.termination = FromIpopt(status);
+    s.termination = FromIpopt(status, true);
     const Ipopt::SmartPtr<Ipopt::SolveStatistics> stats = app_->Statistics();
     s.iterations = Ipopt::IsValid(stats) ? stats->IterationCount() : 0;
     *x = nlp_->solution();

@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "cmglab/kinematics.hpp"
 #include "cmglab/singularity/classify.hpp"
 #include "cmglab/singularity/surfaces.hpp"
 
@@ -44,9 +45,11 @@ std::vector<double> Ratios(const Array& array, const ScenarioResult& run, double
   if (rows == 0 || u.size() != 3 * rows || tr.gamma.size() != rows * tr.n || tr.n != array.size())
     return {};
   const double dt = rows > 1 ? tr.t[1] - tr.t[0] : dt_default;
-  Vec3 H = Vec3::Zero();  // H(γ_0) = Σ_i cos γ_i h_i(0) + sin γ_i f_i(0) (eq. 3)
-  for (int i = 0; i < tr.n; ++i)
-    H += std::cos(tr.gamma[i]) * array.h0().col(i) + std::sin(tr.gamma[i]) * array.f0().col(i);
+  Kinematics<kDynamic> kin;  // H(γ_0), the momentum of the first row's angles (eq. 3)
+  ComputeKinematics(ArrayModel<kDynamic>(array),
+                    Eigen::VectorXd(Eigen::Map<const Eigen::VectorXd>(tr.gamma.data(), tr.n)),
+                    &kin);
+  Vec3 H = TotalMomentum(kin);
   std::vector<double> ratio(rows, 0.0);
   Vec3 last_direction = Vec3::Zero();
   double last_radius = 0;
@@ -69,6 +72,7 @@ struct EnvelopeRows {
   bool known = false;
   std::vector<char> saturated;  // ratio ≥ 1 − 1e-12
   size_t near = 0;              // first row with ratio ≥ envelope_fraction (rows: never)
+  size_t first_saturated = 0;   // first saturated row (rows: never)
 };
 
 EnvelopeRows ClassifyRows(const Array& array, const ScenarioResult& run, double dt,
@@ -77,13 +81,14 @@ EnvelopeRows ClassifyRows(const Array& array, const ScenarioResult& run, double 
   // Below fraction × the inner bound a row is certainly below both thresholds.
   const std::vector<double> ratio = Ratios(array, run, dt, fraction * EnvelopeInnerBound(array));
   const size_t rows = run.series.size();
-  e.near = rows;
+  e.near = e.first_saturated = rows;
   if (ratio.size() != rows || rows == 0) return e;
   e.known = true;
   e.saturated.resize(rows);
   for (size_t k = 0; k < rows; ++k) {
     e.saturated[k] = ratio[k] >= 1 - 1e-12;
     if (e.near == rows && ratio[k] >= fraction) e.near = k;
+    if (e.first_saturated == rows && e.saturated[k]) e.first_saturated = k;
   }
   return e;
 }
@@ -135,12 +140,7 @@ void ScoreTorque(const ScenarioSeries& tr, const EnvelopeRows& env, double dt,
   r->rms_torque_error_inside = env.near > 0 ? std::sqrt(sum_squares / env.near) : -1;
   if (env.near == 0) r->max_torque_error_inside = r->min_sigma3_inside = -1;
   if (env.near < rows) r->near_envelope_time = tr.t[env.near];
-  for (size_t k = 0; k < rows; ++k) {
-    if (env.saturated[k]) {
-      r->saturation_onset = tr.t[k];
-      break;
-    }
-  }
+  if (env.first_saturated < rows) r->saturation_onset = tr.t[env.first_saturated];
 }
 
 }  // namespace
