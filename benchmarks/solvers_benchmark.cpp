@@ -13,6 +13,9 @@
 // (SolverSummary::time_us), iterations per solve, fallbacks per step.
 //
 //
+// BM_BoundedStep/<backend>/<problem>/V3: the same steps with the rate bound 0.2 rad/s as box
+// constraints (eq8_formulation.hpp); Ceres on its least-squares form (model, torque weight 1e4).
+//
 // BM_MpcSolve/<solver>/K<K>: one warm-started solve of the receding-horizon law (`mpc`, h = 0.05 s,
 // V3, the paper's u^c previewed; docs/solvers.md#the-mpc-law) per iteration: the law runs its own
 // closed loop, one interval h per iteration (γ += h γ̇, t += h), so every Compute solves once,
@@ -105,6 +108,18 @@ void BM_Backend(benchmark::State& state, std::string backend, ProblemKind proble
   RunSteps(state, *law);
 }
 
+// The rate-bounded eq. (8) (docs/solvers.md#the-eq-8-formulation) on the same stretch, the bound
+// 0.2 rad/s (active on part of it; relaxed steps counted), torque weight w (0: an equality).
+void BM_BoundedStep(benchmark::State& state, std::string backend, ProblemKind problem, double w) {
+  cmglab::SolverOptions so;
+  so.problem = problem;
+  so.rate_bound = 0.2;
+  so.torque_weight = w;
+  const auto law = cmglab::MakeSolverLaw<4>(LeeExact(IndexId::kV3), so,
+                                            cmglab::solvers::MakeBackend<4>(backend, so));
+  RunSteps(state, *law);
+}
+
 void BM_MpcSolve(benchmark::State& state, std::string solver, int K) {
   cmglab::LawOptions o;
   o.law = "mpc";
@@ -149,12 +164,21 @@ int main(int argc, char** argv) {
       }
     }
   }
+  for (const std::string& b : cmglab::solvers::CompiledBackends()) {
+    const bool ceres = b == "ceres";  // least squares only: model, torque a penalty
+    benchmark::RegisterBenchmark(
+        ("BM_BoundedStep/" + b + (ceres ? "/model-tw1e4/V3" : "/full/V3")).c_str(), BM_BoundedStep,
+        b, ceres ? ProblemKind::kModel : ProblemKind::kFull, ceres ? 1e4 : 0.0)
+        ->Unit(benchmark::kMicrosecond);
+  }
   cmglab::solvers::RegisterAll();
-  for (const std::string& f : cmglab::FormulationSolverNames())
+  for (const std::string& f : cmglab::FormulationSolverNames()) {
+    if (f == "ceres") continue;  // mpc is not a least-squares problem: Ceres refuses it
     for (int K : {5, 10, 20, 40})
       benchmark::RegisterBenchmark(("BM_MpcSolve/" + f + "/K" + std::to_string(K)).c_str(),
                                    BM_MpcSolve, f, K)
           ->Unit(benchmark::kMillisecond);
+  }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   return 0;

@@ -36,15 +36,12 @@ if(CMGLAB_WITH_IPOPT)
   endif()
   cmglab_add_solver_backend(ipopt IPOPT_FOUND "Ipopt was not found by pkg-config"
                             coinor-libipopt-dev PkgConfig::IPOPT)
-  # The generic adapter of formulations (cmglab/steering/formulation.hpp), beside eq. (8)'s.
-  target_sources(cmglab_solver_ipopt PRIVATE ipopt/ipopt_formulation.cpp)
 endif()
 
 if(CMGLAB_WITH_NLOPT)
   find_package(NLopt 2.7 QUIET)
   cmglab_add_solver_backend(nlopt NLopt_FOUND "NLopt 2.7 was not found" libnlopt-cxx-dev
                             NLopt::nlopt)
-  target_sources(cmglab_solver_nlopt PRIVATE nlopt/nlopt_formulation.cpp)
 endif()
 
 add_library(cmglab_solvers registry.cpp)

@@ -99,6 +99,9 @@ std::unique_ptr<SolverBackend<N>> MakeBackend(const std::string& name,
 }
 
 void RegisterAll() {
+#ifdef CMGLAB_HAVE_CERES
+  RegisterFormulationSolver("ceres", &MakeCeresFormulationSolver);
+#endif
 #ifdef CMGLAB_HAVE_IPOPT
   RegisterFormulationSolver("ipopt", &MakeIpoptFormulationSolver);
 #endif

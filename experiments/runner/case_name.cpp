@@ -54,6 +54,7 @@ std::vector<std::string> BackendTokens() {
 
 std::string CaseNameRule() {
   return "law[-index][-exact|-paper][-th<Th>][-floor][-rl<rate>][-<backend>], "
+         "lee[-index][-full|-model][-bounded][-tw<w>][-rl<rate>]-<backend>, "
          "mpc[-index]-k<K>-<preview|hold>-<backend>; laws: " +
          JoinNames(SteeringLawNames()) + "; indices: " + JoinNames(IndexNames()) +
          "; back-ends: " + JoinNames(BackendTokens());
@@ -68,9 +69,16 @@ void CheckFormulationBackend(const std::string& name, const LawOptions& o) {
   const std::vector<std::string> f = FormulationSolverNames();
   const std::vector<std::string> compiled = SteeringBackendNames();
   const bool is_compiled = std::find(compiled.begin(), compiled.end(), o.backend) != compiled.end();
-  if (std::find(f.begin(), f.end(), o.backend) != f.end() ||
-      (!is_compiled && o.backend != "analytic"))
-    return;
+  if (!is_compiled && o.backend != "analytic") return;
+  if (std::find(f.begin(), f.end(), o.backend) != f.end()) {
+    try {  // the solver must accept the law's formulation (Ceres: least squares only)
+      MakeSteeringLaw<4>(o);
+      return;
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument("case '" + name + "': law '" + o.law + "' cannot use '" +
+                                  o.backend + "': " + e.what() + "; not '" + o.backend + "'");
+    }
+  }
   throw std::invalid_argument(
       "case '" + name + "': law '" + o.law + "' needs a back-end that solves formulations (" +
       (f.empty() ? std::string("none compiled in") : JoinNames(f)) + "), not '" + o.backend + "'");
@@ -101,6 +109,13 @@ LawOptions ParseCaseName(const std::string& name, const LawOptions& defaults) {
       o.b_eigenvalue_floor = true;
     } else if (t.rfind("rl", 0) == 0) {
       o.rate_limit = ParsePositive(name, t, "rl");
+    } else if (o.law == "lee" && (t == "model" || t == "full")) {
+      o.problem = t;  // the eq. (8) problem a solver back-end solves
+    } else if (o.law == "lee" && t == "bounded") {
+      o.rate_bounded = true;  // the rate limit as box constraints of eq. (8)
+    } else if (o.law == "lee" && t.size() > 2 && t.rfind("tw", 0) == 0 &&
+               (std::isdigit(t[2]) || t[2] == '.')) {
+      o.parameters["lee.torque_weight"] = ParsePositive(name, t, "tw");
     } else if (o.law == "mpc" && t.size() > 1 && t[0] == 'k' && std::isdigit(t[1])) {
       const double k = ParsePositive(name, t, "k");  // mpc-k<K>: the horizon
       if (k != std::floor(k)) throw std::invalid_argument("case '" + name + "': K must be whole");
@@ -115,6 +130,13 @@ LawOptions ParseCaseName(const std::string& name, const LawOptions& defaults) {
     }
   }
   if (law->takes_backend) CheckFormulationBackend(name, o);
+  const bool solver_tokens =
+      o.rate_bounded || o.problem != defaults.problem ||
+      o.parameters.count("lee.torque_weight") > defaults.parameters.count("lee.torque_weight");
+  if (solver_tokens && o.backend == "analytic")
+    throw std::invalid_argument("case '" + name +
+                                "': -full, -model, -bounded and -tw<w> choose the eq. (8) problem "
+                                "of a solver back-end; add one (-<backend>)");
   if (!law->uses_index_derivatives && (o.limiter_threshold > 0 || o.b_eigenvalue_floor))
     throw std::invalid_argument("case '" + name +
                                 "': -th and -floor apply to a law that steers "

@@ -2,6 +2,9 @@
 //
 // Naming rule: law[-index][-exact|-paper][-th<Th>][-floor][-rl<rate>][-<backend>], e.g.
 //   pinv, lee-V3, lee-V2-th0.1, lee-V1-exact, lee-V3-floor, lee-V1-ceres, sr, gsr, sda, lg
+// Eq. (8) by a solver back-end: lee[-index][-full|-model][-bounded][-tw<w>]-<backend>, e.g.
+// lee-V3-bounded-ipopt (the rate limit as box constraints), lee-V3-model-bounded-tw1e4-ceres (the
+// torque as a penalty of weight 1e4: a bounded least-squares problem Ceres solves).
 // The receding-horizon law: mpc[-index]-k<K>-<preview|hold>-<backend>, e.g. mpc-k20-preview-ipopt,
 // mpc-V3-k20-hold-ipopt (K → parameter mpc.K, preview/hold → mpc.preview).
 // `lee` defaults to the paper's Hessian mode (as the paper ran it); -exact selects the true one.

@@ -1,6 +1,15 @@
-// The Ceres Solver 2.1 back-end for eq. (8).
+// The Ceres Solver 2.1 back-end: two adapters.
 //
-// Formulation: ceres::GradientProblem on the null-space coordinates z ∈ ℝᴺ⁻³ of
+// 1. Bounded least squares (MakeCeresFormulationSolver): any Formulation with a least-squares form
+//    (Formulation::num_residuals() > 0, no constraints) as a ceres::Problem with one residual
+//    block, its finite variable bounds as parameter bounds, solved by Levenberg–Marquardt with
+//    dense QR. Others are refused (Accepts) with an error naming the formulation. Of eq. (8):
+//    problem `model` with the torque as a penalty (lee.torque_weight > 0, rate-bounded or not),
+//    through MakeFormulationBackend. Options: tolerance → gradient and parameter tolerances,
+//    max_iterations → max_num_iterations.
+// 2. Eq. (8) unbounded with the torque an equality (MakeCeresBackend for those options; bounded or
+//    penalised eq. (8) goes to adapter 1): ceres::GradientProblem on the null-space coordinates z ∈
+//    ℝᴺ⁻³ of
 // γ̇ = F⁺u + Z z (SteeringProblem::EvaluateReduced), solved by GradientProblemSolver with dense
 // BFGS and a Wolfe line search. Why: Ceres has no general constrained NLP solver — its Problem API
 // is non-linear least squares, and eq. (8) is not a sum of squares (V4, V5 are negative, and
@@ -17,9 +26,12 @@
 #pragma once
 
 #include "cmglab/solvers/backend_factory.hpp"
+#include "cmglab/steering/formulation.hpp"
 
 namespace cmglab::solvers {
 
 CMGLAB_DECLARE_SOLVER_BACKEND(MakeCeresBackend)
+
+std::unique_ptr<FormulationSolver> MakeCeresFormulationSolver(const FormulationSolverOptions& o);
 
 }  // namespace cmglab::solvers

@@ -1,20 +1,26 @@
-// The Ipopt 3.11 back-end for eq. (8).
+// The Ipopt 3.11 back-end: one adapter, of any Formulation (cmglab/steering/formulation.hpp), and
+// eq. (8) as one of them (Eq8Formulation, cmglab/steering/eq8_formulation.hpp).
 //
-// Formulation: the NLP as written, over γ̇ ∈ ℝᴺ (no bounds) with the 3 linear equality
-// constraints F γ̇ = u (g_l = g_u = u, constant dense Jacobian F), as an Ipopt TNLP with the exact
-// Hessian of the Lagrangian: the constraints are linear, so it is σ_f ∇²φ (lower triangle, dense).
-// Why: Ipopt is a general NLP solver with second derivatives, and eq. (8) is small, smooth and
-// equality-constrained — with no inequalities there is no barrier, and Ipopt's iteration is a
-// Newton step on the KKT system with a filter line search, so the `model` problem (a QP) is solved
-// in one iteration. Options: print_level 0 and sb yes (no banner), tol = SolverOptions::tolerance,
-// constr_viol_tol = constraint_tolerance, max_iter = max_iterations, jac_c_constant yes,
-// hessian_constant yes for `model`, acceptable_iter 0 (no "solved to acceptable level": either the
-// tolerance is met or the step falls back); for speed, constr_mult_init_max 0 (the multipliers
-// start at 0: the first Newton step yields them, as the constraints are linear) and
-// mumps_mem_percent 5. One IpoptApplication is initialised per back-end object, and after the first
-// solve ReOptimizeTNLP reuses its algorithm objects (the structure never changes). Ipopt 3.11
-// still re-reads its options and sets up MUMPS on every call: ~0.9 ms of CPU per solve here, almost
-// all of it overhead (the factorisation of the 7×7 KKT system is microseconds).
+// The adapter is a TNLP that forwards to the formulation: its bounds (±∞ mapped to ±2e19, beyond
+// Ipopt's ±1e19 infinity), its sparse Jacobian and the lower triangle of the Hessian of the
+// Lagrangian as the formulation declares them. Why Ipopt: a general NLP solver with exact second
+// derivatives; eq. (8) is small, smooth and equality-constrained, so without bounds there is no
+// barrier and each iteration is a Newton step on the KKT system with a filter line search (the
+// `model` problem, a QP, is solved in one iteration); with rate bounds it is an interior-point
+// method on them. Options: print_level 0 and sb yes, tol, constr_viol_tol and max_iter from
+// FormulationSolverOptions, acceptable_iter 0 unless the acceptable level counts as converged
+// (not for eq. 8: either the tolerance is met or the step falls back); per solve jac_c_constant
+// and, for linear constraints, constr_mult_init_max 0 (the multipliers start at 0: the first Newton
+// step yields them), hessian_constant for a formulation that says its Hessian is constant; for
+// speed mumps_mem_percent 5 (MUMPS' default 1000 % workspace margin costs more to allocate than the
+// small KKT systems cost to factorise). One IpoptApplication per solver object; a solve of the same
+// formulation object and structure as the last one uses ReOptimizeTNLP, which keeps Ipopt's
+// algorithm objects. Ipopt 3.11 still re-reads its options and sets up MUMPS on every call: ~0.9 ms
+// of CPU per eq. (8) solve here, almost all of it overhead (the 7×7 KKT factorisation is µs).
+//
+// Ipopt 3.11 with the sequential MUMPS keeps process-wide state: every call into Ipopt holds one
+// process-wide lock (ipopt_backend.cpp), so Ipopt solvers may be used from any number of threads
+// and their solves run one at a time.
 //
 // The public header names no Ipopt type; Ipopt is linked privately (target cmglab_solver_ipopt).
 #pragma once
@@ -24,12 +30,11 @@
 
 namespace cmglab::solvers {
 
+// Eq. (8) with Ipopt: MakeFormulationBackend over the Ipopt formulation solver.
 CMGLAB_DECLARE_SOLVER_BACKEND(MakeIpoptBackend)
 
-// The Ipopt solver of any Formulation (ipopt_formulation.cpp): its sparse Jacobian and Hessian of
-// the Lagrangian as the formulation declares them, bounds ±∞ mapped to ±2e19, the same process-wide
-// lock as the eq. (8) adapter. Throws std::invalid_argument for invalid options or an unknown
-// backend option (known: none).
+// The Ipopt solver of any Formulation. Throws std::invalid_argument for invalid options or an
+// unknown backend option (known: none).
 std::unique_ptr<FormulationSolver> MakeIpoptFormulationSolver(const FormulationSolverOptions& o);
 
 }  // namespace cmglab::solvers

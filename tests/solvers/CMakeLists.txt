@@ -5,4 +5,5 @@
 # exists. One program, one unity translation unit (cmglab_add_test_program).
 cmglab_add_test_program(solver_tests SOURCES
   steering_problem_test.cpp solver_law_test.cpp solver_backends_test.cpp mpc_test.cpp
+  eq8_formulation_test.cpp
   LIBS cmglab_solvers)

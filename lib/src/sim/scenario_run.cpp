@@ -49,6 +49,7 @@ void MedianAndMax(std::vector<T> v, double* median, double* max) {
 
 void SummariseSolves(const SolveRecord& r, ScenarioSummary* m) {
   m->solves = static_cast<long>(r.time_us.size());
+  m->relaxed_solves = r.relaxed;
   if (r.time_us.empty()) return;
   MedianAndMax(r.time_us, &m->solve_us_median, &m->solve_us_max);
   MedianAndMax(r.iterations, &m->iterations_median, &m->iterations_max);

@@ -154,6 +154,7 @@ ScenarioScore ScoreScenario(const Array& array, const ScenarioResult& run, doubl
   r.rms_torque_error = run.summary.rms_torque_error;
   r.fallback_steps = run.summary.fallback_steps;
   r.solves = run.summary.solves;
+  r.relaxed_solves = run.summary.relaxed_solves;
   r.solve_us_median = run.summary.solve_us_median;
   r.solve_us_max = run.summary.solve_us_max;
   r.iterations_median = run.summary.iterations_median;

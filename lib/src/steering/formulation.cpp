@@ -25,10 +25,14 @@ bool FormulationSolverOptions::IsValid(std::string* error) const {
     if (error) *error = m;
     return false;
   };
-  if (max_iterations < 1) return fail("max_iterations must be >= 1");
+  if (max_iterations < 0) return fail("max_iterations must be >= 0");
   if (!(tolerance > 0) || !std::isfinite(tolerance)) return fail("tolerance must be > 0");
   if (!(constraint_tolerance > 0) || !std::isfinite(constraint_tolerance))
     return fail("constraint_tolerance must be > 0");
+  if (!(objective_tolerance >= 0) || !std::isfinite(objective_tolerance))
+    return fail("objective_tolerance must be >= 0");
+  if (max_evaluations < 0) return fail("max_evaluations must be >= 0");
+  if (!(bound_relax >= 0) || !std::isfinite(bound_relax)) return fail("bound_relax must be >= 0");
   return true;
 }
 

@@ -128,6 +128,13 @@ struct Laws {
   std::vector<SteeringBackend> backends;
 };
 
+// Lee's own parameter: the form of eq. (8)'s torque for the solver back-ends (SolverOptions).
+std::vector<LawParameter> LeeParameters() {
+  return {{"torque_weight", 0, 0, 1e12, "",
+           "solver back-ends: 0 = torque F rates = u an equality; > 0 = penalty weight w of "
+           "(w/2) norm(F rates - u)^2 (case token -tw<w>)"}};
+}
+
 // The built-in laws, one row each; RegisterSteeringLaw appends to them.
 Laws& TheLaws() {
   static Laws* const r = [] {
@@ -141,13 +148,8 @@ Laws& TheLaws() {
          &MakePinvLaw<kDynamic>,
          {},
          false},
-        {"lee",
-         "Lee et al. analytic law, eq. (7)",
-         true,
-         &MakeLeeLaw<4>,
-         &MakeLeeLaw<kDynamic>,
-         {},
-         false},
+        {"lee", "Lee et al. analytic law, eq. (7)", true, &MakeLeeLaw<4>, &MakeLeeLaw<kDynamic>,
+         LeeParameters(), false},
         {"sr", "singularity-robust inverse", false, &MakeSrLaw<4>, &MakeSrLaw<kDynamic>, {}, false},
         {"gsr",
          "generalized SR inverse (dither)",

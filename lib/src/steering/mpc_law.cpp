@@ -70,11 +70,16 @@ class MpcLaw final : public SteeringLaw<N> {
     if (starts_ != LawParameterValue(o, "starts"))
       throw std::invalid_argument("law 'mpc': parameter mpc.starts must be 1, 2 or 3");
     solver_options_.max_iterations = static_cast<int>(LawParameterValue(o, "max_iter"));
+    solver_options_.objective_tolerance = solver_options_.tolerance;  // NLopt's ftol_rel
     const auto names = FormulationSolverNames();
     if (std::find(names.begin(), names.end(), o.backend) == names.end())
       throw std::invalid_argument("law 'mpc' needs a formulation solver back-end; '" + o.backend +
                                   "' is not one (available: " +
                                   (names.empty() ? std::string("none") : Join(names, ", ")) + ")");
+    std::string why;  // e.g. Ceres, which solves bounded least squares only
+    if (!MakeFormulationSolver(o.backend, solver_options_)
+             ->Accepts(MpcFormulation(settings_, N == kDynamic ? 4 : N), &why))
+      throw std::invalid_argument("law 'mpc': " + why);
   }
 
  protected:

@@ -83,6 +83,11 @@ bool SolverOptions::IsValid(std::string* error) const {
   if (!(tolerance > 0) || !std::isfinite(tolerance)) return fail("tolerance must be > 0");
   if (!(constraint_tolerance > 0) || !std::isfinite(constraint_tolerance))
     return fail("constraint_tolerance must be > 0");
+  if (!(rate_bound > 0)) return fail("rate_bound must be > 0 (infinity for none)");
+  if (!(torque_weight >= 0) || !std::isfinite(torque_weight))
+    return fail("torque_weight must be >= 0 and finite");
+  if (!(relax_weight > 0) || !std::isfinite(relax_weight))
+    return fail("relax_weight must be > 0 and finite");
   return true;
 }
 
@@ -100,6 +105,8 @@ void RequireKnownBackendOptions(const SolverOptions& options, const std::string&
 SolverOptions SolverOptionsFromLaw(const LawOptions& law) {
   SolverOptions s;
   s.problem = ProblemKindFromString(law.problem);
+  if (law.rate_bounded && law.rate_limit > 0) s.rate_bound = law.rate_limit;  // else: no bound
+  if (law.law == "lee") s.torque_weight = LawParameterValue(law, "torque_weight");
   return s;
 }
 
@@ -207,6 +214,7 @@ bool SolverLaw<N>::Rates(const Vec3& u, double, SteerWorkspace<N>* ws, SteerResu
   double objective = std::numeric_limits<double>::quiet_NaN();
   const bool ok = s.termination == Termination::kConverged && rates.size() == n &&
                   rates.allFinite() && p.Evaluate(rates, &objective, nullptr, nullptr);
+  st.counters.relaxed += s.torque_relaxed;
   if (ok) {
     ++st.counters.converged;
   } else {

@@ -136,6 +136,9 @@ struct ScenarioSummary {
   // count; −1 without any solve.
   long solves = 0;
   double solve_us_median = -1, solve_us_max = -1, iterations_median = -1, iterations_max = -1;
+  // Rate-bounded eq. (8) steps whose torque equality was infeasible within the bound, solved as
+  // the penalty problem instead (SolverSummary::torque_relaxed).
+  long relaxed_solves = 0;
   // Relative angular-momentum drift (the plant's definition); absent for the kinematics plant,
   // which has no momentum.
   std::optional<double> momentum_drift;

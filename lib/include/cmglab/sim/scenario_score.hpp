@@ -66,7 +66,7 @@ struct ScenarioScore {
   double horizon = 0;
   long fallback_steps = 0;
   // ScenarioSummary's solve figures: solves, median and largest µs and iterations per solve.
-  long solves = 0;
+  long solves = 0, relaxed_solves = 0;
   double solve_us_median = -1, solve_us_max = -1, iterations_median = -1, iterations_max = -1;
   Eigen::VectorXd final_gamma;
   double seconds = 0;  // wall time (not bit-reproducible)

@@ -35,6 +35,8 @@ struct SparseEntry {
 class Formulation {
  public:
   virtual ~Formulation() = default;
+  // What it is, for messages: e.g. "eq8 (full, rate-bounded, torque equality)".
+  virtual std::string name() const = 0;
   virtual int num_variables() const = 0;
   virtual int num_constraints() const = 0;
   // Bounds of x and of g(x), each of its size; ±∞ for none.
@@ -53,14 +55,41 @@ class Formulation {
   virtual const std::vector<SparseEntry>& HessianStructure() const = 0;
   virtual bool HessianValues(const Eigen::VectorXd& x, double sigma, const Eigen::VectorXd& lambda,
                              double* values) const = 0;
+  // True if the Hessian of the Lagrangian is the same at every x (a quadratic objective with linear
+  // constraints): a solver may then factorise it once per solve (Ipopt hessian_constant).
+  virtual bool ConstantHessian() const { return false; }
+
+  // The least-squares form, for the back-ends that solve bounded least squares only (Ceres):
+  // f(x) = ½‖r(x)‖² + a constant, no constraints (num_constraints() = 0), bounds on x only.
+  // num_residuals() is 0 for a formulation that is not of that form (structurally; a formulation
+  // that is may still fail to give residuals at a point, e.g. eq8's at an indefinite B).
+  virtual int num_residuals() const { return 0; }
+  // r(x) and, unless null, its dense Jacobian (num_residuals × n). False if not available there.
+  virtual bool Residuals(const Eigen::VectorXd& x, Eigen::VectorXd* r,
+                         Eigen::MatrixXd* jacobian) const {
+    (void)x, (void)r, (void)jacobian;
+    return false;
+  }
 };
 
 struct FormulationSolverOptions {
   int max_iterations = 200;
   double tolerance = 1e-8;              // the back-end's optimality tolerance (Ipopt `tol`)
   double constraint_tolerance = 1e-10;  // allowed constraint violation (Ipopt constr_viol_tol)
+  // NLopt's ftol_rel (relative change of f between iterations); 0 = off. Ipopt and Ceres ignore it.
+  double objective_tolerance = 0;
+  // Ipopt's "solved to acceptable level" (its looser tolerances met for 15 iterations) counts as
+  // converged. False: acceptable_iter 0, so a solve either meets `tolerance` or fails (eq. 8,
+  // whose failed steps fall back to eq. 7).
+  bool accept_acceptable = true;
+  // NLopt's maxeval (it counts objective evaluations); 0 = 5 max_iterations + 1.
+  int max_evaluations = 0;
+  // How far Ipopt may relax the variable bounds while it iterates (bound_relax_factor, Ipopt's
+  // default 1e-8); 0 when the solution must meet the bounds and the constraints to rounding (eq. 8:
+  // with 1e-8 a rate at its bound came back projected, off the torque by 1e-8).
+  double bound_relax = 1e-8;
   std::map<std::string, std::string> backend_options;  // read and validated by the adapter
-  // Checks ranges (max_iterations ≥ 1, tolerances > 0 and finite); writes the reason on failure.
+  // Checks ranges (max_iterations ≥ 0, tolerances > 0 and finite); writes the reason on failure.
   bool IsValid(std::string* error) const;
 };
 
@@ -70,6 +99,12 @@ class FormulationSolver {
  public:
   virtual ~FormulationSolver() = default;
   virtual const char* name() const = 0;
+  // Whether this solver can solve formulations shaped as f is (Ceres: least-squares ones only);
+  // if not, writes why, naming the formulation (f.name()). Solve on such a formulation fails.
+  virtual bool Accepts(const Formulation& f, std::string* why) const {
+    (void)f, (void)why;
+    return true;
+  }
   // Minimises f from f.StartingPoint(); writes the solver's final x (possibly not converged: see
   // termination) and returns termination and iterations. Should not throw.
   virtual SolverSummary Solve(const Formulation& f, Eigen::VectorXd* x) = 0;

@@ -66,6 +66,10 @@ struct LawOptions {
   // Variant of eq. (8) a solver back-end solves: "full" (V at γ + cγ̇) or "model" (its quadratic
   // model, = eq. 7 with ρ = 1); see cmglab/steering/problem.hpp. Ignored by "analytic".
   std::string problem = "full";
+  // Solver back-ends: rate_limit as box constraints of eq. (8) that the solution meets by
+  // construction (SolverOptions::rate_bound; case token -bounded), not only the scaling after it.
+  // Without a rate limit (0) there is nothing to bound: eq. (8) as without it.
+  bool rate_bounded = false;
   // Parameters a law declares for itself (SteeringLawDefinition::parameters), keyed
   // "<law>.<name>", e.g. "dsea.d0"; a law reads them with LawParameterValue, which gives the
   // declared default for a missing one. Keys of other laws are carried and ignored, so one

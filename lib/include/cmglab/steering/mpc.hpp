@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "cmglab/indices/index.hpp"
@@ -54,6 +55,7 @@ class MpcFormulation final : public Formulation {
   int DeltaOffset(int k) const { return (k - 1) * n_; }          // δ_k, k = 1…K
   int RateOffset(int j) const { return (s_.horizon + j) * n_; }  // r_j, j = 0…K−1
 
+  std::string name() const override { return "mpc (K = " + std::to_string(s_.horizon) + ")"; }
   int num_variables() const override { return 2 * s_.horizon * n_; }
   int num_constraints() const override { return s_.horizon * n_; }
   void VariableBounds(Eigen::VectorXd* lower, Eigen::VectorXd* upper) const override;

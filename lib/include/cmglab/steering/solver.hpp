@@ -25,6 +25,7 @@
 // variant is then eq. (7) in exact mode. options().hessian reports kExact.
 #pragma once
 
+#include <limits>
 #include <map>
 #include <memory>
 #include <string>
@@ -69,6 +70,15 @@ struct SolverOptions {
   // std::invalid_argument for a key or value it does not know), e.g. {"algorithm", "auglag"} for
   // nlopt (solvers/nlopt/nlopt_backend.hpp). The core knows no back-end's options.
   std::map<std::string, std::string> backend_options;
+  // The gimbal-rate bound |γ̇_i| ≤ rate_bound as box constraints of eq. (8) (Eq8Formulation;
+  // case token -bounded, which takes LawOptions::rate_limit); ∞ = none. Ceres' null-space adapter
+  // solves unbounded equality problems only; bounded ones go through the formulation adapters.
+  double rate_bound = std::numeric_limits<double>::infinity();
+  // 0: the torque F γ̇ = u is an equality constraint. > 0: it is the penalty ½ w ‖F γ̇ − u‖² of
+  // the objective instead (parameter lee.torque_weight, case token -tw<w>).
+  double torque_weight = 0;
+  // The penalty weight of the re-solve of a rate-bounded step whose equality is infeasible.
+  double relax_weight = 1e4;
 
   // Checks ranges (max_iterations ≥ 0, tolerances > 0 and finite); on failure writes the reason
   // and returns false.
@@ -100,6 +110,7 @@ struct SolverCounters {
   long solves = 0;      // back-end Solve calls
   long converged = 0;   // solves that converged with finite rates
   long fallbacks = 0;   // steps that used the eq. (7) rates instead
+  long relaxed = 0;     // rate-bounded steps solved with the torque as a penalty (infeasible)
   long exceptions = 0;  // solves that threw
   long iterations = 0;  // sum of SolverSummary::iterations
   double time_us = 0;   // sum of SolverSummary::time_us

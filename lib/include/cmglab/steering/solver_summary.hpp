@@ -48,6 +48,9 @@ struct SolverSummary {
   // The eq. (7) rates replaced the solver's: it did not converge, threw or returned non-finite
   // rates. The run goes on with the analytic law for this step.
   bool fallback = false;
+  // A rate-bounded step whose torque equality had no solution within the bound (or on which the
+  // solver failed): the rates are those of the penalty problem (eq8_formulation.hpp).
+  bool torque_relaxed = false;
 };
 
 // The solves of one run: a plant appends the wall time and iteration count of every step whose law
@@ -56,10 +59,12 @@ struct SolverSummary {
 struct SolveRecord {
   std::vector<double> time_us;
   std::vector<int> iterations;
+  long relaxed = 0;  // solves with SolverSummary::torque_relaxed
   void Add(bool solved, const SolverSummary& s) {
     if (!solved) return;
     time_us.push_back(s.time_us);
     iterations.push_back(s.iterations);
+    relaxed += s.torque_relaxed;
   }
 };
 
