@@ -232,6 +232,8 @@ ScenarioRun ToPython(const ScenarioResult& r) {
   out.summary["max_torque_error"] = m.max_torque_error;
   out.summary["rms_torque_error"] = m.rms_torque_error;
   out.summary["fallback_steps"] = m.fallback_steps;
+  out.summary["solves"] = m.solves;
+  out.summary["relaxed_solves"] = m.relaxed_solves;
   out.summary["momentum_drift"] =
       m.momentum_drift ? py::object(py::float_(*m.momentum_drift)) : py::object(py::none());
   out.summary["final_gamma"] = ToNumpy(m.final_gamma);
@@ -348,7 +350,9 @@ void BindScenario(py::module_& m) {
       .def_readonly("plant", &ScenarioRun::plant, "'gimbal_kinematics', 'rate_loop' or 'attitude'.")
       .def_readonly("summary", &ScenarioRun::summary,
                     "dict: steps, horizon (s simulated), max_torque_error, rms_torque_error (units "
-                    "of the rotor momentum per s), fallback_steps, momentum_drift (relative; None "
+                    "of the rotor momentum per s), fallback_steps, solves and relaxed_solves (a "
+                    "solver law's solves, and its rate-bounded steps relaxed to the torque "
+                    "penalty), momentum_drift (relative; None "
                     "for gimbal_kinematics), final_gamma (ndarray (N,), rad), seconds (wall time, "
                     "not reproducible).")
       .def_readonly("series", &ScenarioRun::series,

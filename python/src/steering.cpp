@@ -24,7 +24,7 @@ const std::set<std::string>& KnownOptions() {
   static const std::set<std::string> k = {
       "W",       "b_eigenvalue_floor", "b_floor",          "lambda0",
       "mu",      "dither_amplitude",   "dither_frequency", "dither_phase",
-      "lg_gain", "rate_limit",         "problem"};
+      "lg_gain", "rate_limit",         "problem",          "rate_bounded"};
   return k;
 }
 
@@ -62,6 +62,8 @@ void ApplyLawOptions(const py::kwargs& kw, LawOptions* o) {
       o->dither_phase = ToVec3(py::cast<DoubleArray>(value), "dither_phase");
     } else if (key == "problem") {
       o->problem = py::cast<std::string>(value);
+    } else if (key == "rate_bounded") {
+      o->rate_bounded = py::cast<bool>(value);
     } else {
       const double x = py::cast<double>(value);
       if (key == "b_floor") o->b_floor = x;
@@ -140,6 +142,7 @@ py::dict OptionsDict(const LawOptions& o) {
   d["rate_limit"] = o.rate_limit;
   d["backend"] = o.backend;
   d["problem"] = o.problem;
+  d["rate_bounded"] = o.rate_bounded;
   return d;
 }
 
@@ -156,7 +159,9 @@ and the null-motion gain rho. limiter_threshold: Th of eq. (22) (0 = off). backe
 array / beta_deg: a preset name (with skew angle in degrees) or a cmglab.Array.
 law_options: W (diagonal (N,) or (N, N) weight of eq. (8)), b_eigenvalue_floor (bool) and
 b_floor, lambda0 and mu (sr, gsr, sda), dither_amplitude, dither_frequency, dither_phase (gsr),
-lg_gain, rate_limit (|rate_i| <= r, 0 = off), problem ('full' | 'model', solver back-ends).
+lg_gain, rate_limit (|rate_i| <= r, 0 = off), problem ('full' | 'model', solver back-ends),
+rate_bounded (bool: a solver back-end meets rate_limit as box constraints of eq. 8), and a law's
+declared parameters by name (lee: torque_weight, 0 = the torque an equality; mpc: K, h, ...).
 SteeringLaw.from_case('lee-V2-th0.1') builds a law from an experiment case name.
 Raises ValueError (the messages of `cmglab steer`) for unknown names or invalid values.
 )doc";

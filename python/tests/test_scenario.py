@@ -195,3 +195,25 @@ def test_mpc_law_from_python_previews_the_scenarios_command():
         assert run.summary["fallback_steps"] == 0
     with pytest.raises(ValueError, match="mpc.K"):
         cmglab.SteeringLaw("mpc", backend="ipopt", K=0)
+
+
+def test_rate_bounded_eq8_from_python_meets_the_bound():
+    # The rate-bounded eq. (8) (docs/solvers.md#the-eq-8-formulation) by keywords and by case
+    # name: the same bits; every step's rates within the limit by construction, where the plain
+    # solver law needs the limit's scaling.
+    if "nlopt" not in cmglab.backend_names():
+        pytest.skip("NLopt not compiled in")
+    law = cmglab.SteeringLaw("lee", index="V3", hessian="exact", backend="nlopt", rate_limit=0.3,
+                             rate_bounded=True)
+    assert law.options["rate_bounded"] is True
+    by_keywords = cmglab.run_scenario("gimbal_kinematics", law=law, duration=0.5)
+    by_name = cmglab.run_scenario("gimbal_kinematics", law="lee-V3-exact-bounded-rl0.3-nlopt",
+                                  duration=0.5)
+    assert np.array_equal(by_keywords.summary["final_gamma"], by_name.summary["final_gamma"])
+    rates = by_name.series["max_abs_rate"].max()
+    assert rates <= 0.3 * (1 + 1e-9)
+    assert by_name.summary["solves"] > 0 and by_name.summary["relaxed_solves"] >= 0
+    plain = cmglab.run_scenario("gimbal_kinematics", law="lee-V3-exact-rl0.3-nlopt", duration=0.5)
+    assert not np.array_equal(plain.summary["final_gamma"], by_name.summary["final_gamma"])
+    with pytest.raises(ValueError, match="-bounded"):
+        cmglab.SteeringLaw.from_case("lee-V3-bounded")

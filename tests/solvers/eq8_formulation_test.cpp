@@ -321,17 +321,25 @@ TEST_P(BoundedEq8Test, BoundedLawNeverNeedsTheRateLimit) {
   SteerWorkspace<4> ws;
   SteerResult<4> r;
   VecN<4> gamma = VecN<4>::Zero();
-  int limited = 0, at_bound = 0;
+  int limited = 0, at_bound = 0, relaxed = 0;
   for (int k = 0; k < 1400; ++k) {  // 1.4 s at 1 ms: through the elliptic state at 1.28 s
     law->Compute(model, gamma, Vec3(1, 0, 0), k * 1e-3, &ws, &r);
     ASSERT_TRUE(r.rates.allFinite());
     limited += r.diagnostics.rate_limited;
     at_bound += r.rates.cwiseAbs().maxCoeff() > 2.0 * (1 - 1e-6);
     EXPECT_LE(r.rates.cwiseAbs().maxCoeff(), 2.0 * (1 + 1e-9));
+    // Each step meets the torque, or says it could not (relaxed to the penalty, or fell back):
+    // a solver that stops with the equality unmet is not taken at its word.
+    const SolverSummary& sum = r.diagnostics.solver;
+    if (!sum.torque_relaxed && !sum.fallback) {
+      EXPECT_LE((r.torque - Vec3(1, 0, 0)).norm(), 1e-8) << "step " << k;
+    }
+    relaxed += sum.torque_relaxed;
     gamma += 1e-3 * r.rates;
   }
   EXPECT_EQ(limited, 0);
   EXPECT_GT(at_bound, 0);  // the bound is active on this case
+  EXPECT_GT(relaxed, 0);   // and near the elliptic state u needs more than 2 rad/s
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // eq8_formulation.hpp).
 #include "cmglab/steering/eq8_formulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
@@ -152,7 +153,8 @@ class FormulationBackend final : public SolverBackend<N> {
   FormulationBackend(std::unique_ptr<FormulationSolver> solver, const SolverOptions& o)
       : solver_(std::move(solver)),
         eq8_(o.problem, o.rate_bound, o.torque_weight),
-        relaxed_(o.problem, o.rate_bound, o.relax_weight) {
+        relaxed_(o.problem, o.rate_bound, o.relax_weight),
+        residual_tolerance_(std::max(1e-9, 1e3 * o.constraint_tolerance)) {
     std::string why;
     if (!solver_->Accepts(eq8_, &why)) throw std::invalid_argument(why);
   }
@@ -163,6 +165,11 @@ class FormulationBackend final : public SolverBackend<N> {
     eq8_.Set(&problem, warm_start);
     SolverSummary s = solver_->Solve(eq8_, &x_);
     const bool equality = eq8_.torque_weight() == 0;
+    // A solver may stop on its step test with the equality unmet (NLopt's SLSQP does when no rates
+    // within the bound give u): that is not a solution of eq. (8).
+    if (equality && s.termination == Termination::kConverged && x_.size() == problem.num_rates() &&
+        !(problem.ConstraintResidual(VecN<N>(x_)) <= residual_tolerance_))
+      s.termination = Termination::kInfeasible;
     if (eq8_.bounded() && equality && s.termination != Termination::kConverged) {
       std::string why;
       if (solver_->Accepts(relaxed_, &why)) {  // no torque within the bound: the nearest
@@ -182,6 +189,7 @@ class FormulationBackend final : public SolverBackend<N> {
  private:
   std::unique_ptr<FormulationSolver> solver_;
   Eq8Formulation<N> eq8_, relaxed_;
+  double residual_tolerance_;  // ‖F γ̇ − u‖₂ of a solution of the equality problem
   Eigen::VectorXd x_;
 };
 

@@ -182,6 +182,7 @@ void SolverLaw<N>::Solve(State& st, const VecN<N>& start, VecN<N>* rates, Solver
     const SolverSummary r = backend_->Solve(p, start, rates);
     s->termination = r.termination;
     s->iterations = r.iterations;
+    s->torque_relaxed = r.torque_relaxed;
   } catch (...) {
     s->termination = Termination::kException;
     ++st.counters.exceptions;

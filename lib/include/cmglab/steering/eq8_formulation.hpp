@@ -92,11 +92,14 @@ class Eq8Formulation final : public Formulation {
 // constraint_tolerance and backend_options as given, and Ipopt's acceptable level not counted as
 // converged (such a step falls back to eq. 7, as every failed solve does).
 //
-// A rate-bounded step whose torque equality has no solution within the bound (the solver says so,
-// or fails) is solved again with the torque as a penalty of weight SolverOptions::relax_weight: the
-// least-squares torque the bound allows. Such steps are marked SolverSummary::torque_relaxed.
-// Throws std::invalid_argument for invalid options, a null solver, or a solver that does not
-// accept the formulation (Ceres: an eq. 8 that is not a bounded least-squares problem), naming it.
+// A solve of the torque equality that "converges" with ‖F γ̇ − u‖ above max(1e-9, 10³
+// constraint_tolerance) is reported infeasible (NLopt's SLSQP stops on its step test with the
+// equality unmet when no rates within the bound give u). A rate-bounded step whose torque equality
+// has no solution within the bound (the solver says so, or fails) is solved again with the torque
+// as a penalty of weight SolverOptions::relax_weight: the least-squares torque the bound allows.
+// Such steps are marked SolverSummary::torque_relaxed. Throws std::invalid_argument for invalid
+// options, a null solver, or a solver that does not accept the formulation (Ceres: an eq. 8 that is
+// not a bounded least-squares problem), naming it.
 FormulationSolverOptions FormulationOptionsFor(const SolverOptions& options);
 template <int N>
 std::unique_ptr<SolverBackend<N>> MakeFormulationBackend(std::unique_ptr<FormulationSolver> solver,
