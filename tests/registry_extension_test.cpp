@@ -183,6 +183,16 @@ TEST(RegistryExtension, CaseNamesParse) {
   EXPECT_EQ(mpc3.parameters.at("mpc.K"), 20.0);
   EXPECT_EQ(mpc3.parameters.at("mpc.preview"), 0.0);
   EXPECT_EQ(ParseCaseName("mpc-VT-k5-hold-ipopt", {}).index, registrar.vt);
+  // Eq. (8)'s problem tokens (docs/solvers.md#the-eq-8-formulation), with a back-end only.
+  const LawOptions bounded = ParseCaseName("lee-V3-model-bounded-tw1e4-nlopt", {});
+  EXPECT_TRUE(bounded.rate_bounded);
+  EXPECT_EQ(bounded.problem, "model");
+  EXPECT_EQ(bounded.parameters.at("lee.torque_weight"), 1e4);
+  EXPECT_EQ(bounded.backend, "nlopt");
+  EXPECT_FALSE(ParseCaseName("lee-V3-nlopt", {}).rate_bounded);
+  EXPECT_THROW(ParseCaseName("lee-V3-bounded", {}), std::invalid_argument);  // analytic
+  EXPECT_THROW(ParseCaseName("pinv-bounded-nlopt", {}), std::invalid_argument);
+  EXPECT_THROW(ParseCaseName("lee-V3-tw0-nlopt", {}), std::invalid_argument);
   EXPECT_THROW(ParseCaseName("mpc-k2.5-hold-ipopt", {}), std::invalid_argument);
   EXPECT_THROW(ParseCaseName("mpc-k0-hold-ipopt", {}), std::invalid_argument);
   EXPECT_THROW(ParseCaseName("lee-k20", {}), std::invalid_argument);  // mpc's tokens only
