@@ -1,16 +1,20 @@
 // Identities between the indices and with an independent SVD (docs/derivatives.md#v5,
 // docs/paper.md#cluster-model), the result fields, the evaluation orders, workspace reuse, and
-// symmetries of the model.
+// symmetries of the model; the N = 4 four-lane kernels against the Eigen expressions of the general
+// path, to the bit.
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <string>
 #include <vector>
 
 #include "cmglab/indices/index.hpp"
 #include "cmglab/kinematics.hpp"
+#include "cmglab/sincos4.hpp"
+#include "lib/src/indices/index_internal.hpp"  // the N = 4 kernels' two variants
 #include "test_util.hpp"
 
 namespace cmglab::test {
@@ -209,6 +213,84 @@ INSTANTIATE_TEST_SUITE_P(AllIndices, ConditioningTest, ::testing::ValuesIn(kAllI
 
 INSTANTIATE_TEST_SUITE_P(SigmaIndices, ResultFieldsTest, ::testing::ValuesIn(kSigmaIndexIds),
                          [](const auto& info) { return IndexName(info.param); });
+
+// ---- The four-lane kernels of N = 4 against the Eigen expressions they replaced, to the bit ----
+
+using FourByFour = Eigen::Matrix4d;
+using ThreeByFour = Eigen::Matrix<double, 3, 4>;
+
+bool SameBits(const double* a, const double* b, int n) { return std::memcmp(a, b, n * 8) == 0; }
+
+// Random F, H (not a model's: every entry independent) and Â = adj(F Fᵀ) as the library forms it.
+IndexWorkspace<4> RandomFourLaneInputs(std::mt19937_64& rng) {
+  std::uniform_real_distribution<double> u(-1, 1);
+  IndexWorkspace<4> ws;
+  for (int i = 0; i < 12; ++i) ws.kin.F(i) = u(rng), ws.kin.H(i) = u(rng);
+  ws.kin.A.noalias() = ws.kin.F * ws.kin.F.transpose();
+  internal::ComputeDeterminantData(&ws);
+  return ws;
+}
+
+TEST(FourLaneKernels, AdjugateProductsAndV3DerivativesMatchEigenBitForBit) {
+  using namespace internal::simd_detail;
+  std::mt19937_64 rng(Seed("four-lane-kernels"));
+  const bool avx2 = sincos_detail::HasAvx2();
+  for (int s = 0; s < 20000; ++s) {
+    const IndexWorkspace<4> ws = RandomFourLaneInputs(rng);
+    const ThreeByFour &F = ws.kin.F, &H = ws.kin.H;
+    const ThreeByFour adjH = ws.adj * H, adjF = ws.adj * F;
+    FourByFour fah, faf, hah;
+    fah.noalias() = F.transpose() * adjH;
+    faf.noalias() = F.transpose() * adjF;
+    hah.noalias() = H.transpose() * adjH;
+    const double d = std::max(ws.det, 0.0), denom = s % 2 ? 0.25 : ws.det_floored;
+    const Eigen::Vector4d gradient = fah.diagonal() / denom;  // v3_log_det.cpp, general path
+    FourByFour hessian = fah.cwiseProduct(fah.transpose()) + faf.cwiseProduct(hah);
+    hessian.diagonal() += d * (faf.diagonal() - hah.diagonal());
+    hessian /= denom * denom;
+    for (int variant = 0; variant < (avx2 ? 2 : 1); ++variant) {
+      FourByFour p1, p2, p3, h;
+      Eigen::Vector4d g;
+      (variant ? AdjugateProducts4Avx2 : AdjugateProducts4Baseline)(
+          ws.adj.data(), F.data(), H.data(), true, p1.data(), p2.data(), p3.data());
+      (variant ? LogDetDerivatives4Avx2 : LogDetDerivatives4Baseline)(
+          ws.adj.data(), F.data(), H.data(), d, denom, true, g.data(), h.data());
+      const std::string w =
+          std::string(variant ? "avx2" : "baseline") + " draw " + std::to_string(s);
+      ASSERT_TRUE(SameBits(p1.data(), fah.data(), 16)) << w << "\n" << p1 - fah;
+      ASSERT_TRUE(SameBits(p2.data(), faf.data(), 16)) << w << "\n" << p2 - faf;
+      ASSERT_TRUE(SameBits(p3.data(), hah.data(), 16)) << w << "\n" << p3 - hah;
+      ASSERT_TRUE(SameBits(g.data(), gradient.data(), 4)) << w;
+      ASSERT_TRUE(SameBits(h.data(), hessian.data(), 16)) << w << "\n" << h - hessian;
+    }
+  }
+}
+
+// The same through EvaluateIndex: V3 for N = 4 (kernel) equals the general formula on the
+// workspace's Â, det, with and without the limiter.
+TEST(FourLaneKernels, V3OfFourGimbalsEqualsItsGeneralFormulaBitForBit) {
+  const ArrayModel<4> model(MakePyramid(4, kDefaultSkew));
+  std::mt19937_64 rng(Seed("four-lane-v3"));
+  IndexWorkspace<4> ws;
+  IndexResult<4> r;
+  for (int s = 0; s < 2000; ++s) {
+    const VecN<4> g = RandomGamma(rng, 4);
+    const double th = s % 3 == 0 ? 0.5 : 0.0;
+    EvaluateIndex<4>(IndexId::kV3, {HessianMode::kExact, th}, model, g, Order::kHessian, &ws, &r);
+    const ThreeByFour adjH = ws.adj * ws.kin.H, adjF = ws.adj * ws.kin.F;
+    FourByFour fah, faf, hah;
+    fah.noalias() = ws.kin.F.transpose() * adjH;
+    faf.noalias() = ws.kin.F.transpose() * adjF;
+    hah.noalias() = ws.kin.H.transpose() * adjH;
+    const double denom = r.epsilon < 1.0 ? th : ws.det_floored;
+    const Eigen::Vector4d gradient = fah.diagonal() / denom;
+    FourByFour hessian = fah.cwiseProduct(fah.transpose()) + faf.cwiseProduct(hah);
+    hessian.diagonal() += std::max(ws.det, 0.0) * (faf.diagonal() - hah.diagonal());
+    hessian /= denom * denom;
+    ASSERT_TRUE(SameBits(r.gradient.data(), gradient.data(), 4)) << Vec(g);
+    ASSERT_TRUE(SameBits(r.hessian.data(), hessian.data(), 16)) << Vec(g);
+  }
+}
 
 }  // namespace
 }  // namespace cmglab::test

@@ -1,10 +1,12 @@
 // SinCos4 (lib/include/cmglab/sincos4.hpp): error in ulp against quadruple precision (libquadmath)
 // over random arguments, arguments next to multiples of π/2 (where the reduction cancels), the
-// special values, and bit-identity of the baseline and AVX2 variants.
+// special values, and bit-identity of the baseline and AVX2 variants; Kinematics4 (eq. 3 and
+// A = F Fᵀ in the same pass) against the Eigen expressions it replaced, to the bit.
 #include "cmglab/sincos4.hpp"
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Core>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -71,12 +73,13 @@ TEST(SinCos4, WithinTwoUlpOnRandomArguments) {
 }
 
 TEST(SinCos4, WithinTwoUlpNextToMultiplesOfHalfPi) {
-  // The nearest doubles to kπ/2 (and the doubles either side) for every third k, |k| ≤ 2¹⁶, where x − kπ/2 cancels
-  // and sin or cos is tiny: the relative error there shows whether the reduction is accurate.
+  // The nearest doubles to kπ/2 (and the doubles either side) for every third k, |k| ≤ 2¹⁶, where x
+  // − kπ/2 cancels and sin or cos is tiny: the relative error there shows whether the reduction is
+  // accurate.
   std::vector<double> args;
   // π/2 as the sum of three doubles (error ~1e-37, below quadruple precision's 1e-34).
-  const __float128 half_pi = static_cast<__float128>(1.5707963267341256) + 6.077100506303966e-11 +
-                             2.0222662487959506e-21;
+  const __float128 half_pi =
+      static_cast<__float128>(1.5707963267341256) + 6.077100506303966e-11 + 2.0222662487959506e-21;
   for (int k = -65536; k <= 65536; k += 3) {
     double x = static_cast<double>(k * half_pi);
     if (std::abs(x) > cmglab::kSinCos4MaxArgument) continue;
@@ -130,6 +133,60 @@ TEST(SinCos4, SinCosNMatchesSinCos4IncludingTheTail) {
     EXPECT_EQ(s[4 + i], s4[i]);
     EXPECT_EQ(c[4 + i], c4[i]);
   }
+}
+
+// The general path of ComputeKinematics (kinematics.hpp) for four gimbals: what Kinematics4 must
+// reproduce bit for bit.
+struct KinematicsReference {
+  Eigen::Matrix<double, 3, 4> H, F;
+  Eigen::Matrix3d A;
+  KinematicsReference(const double* g, const Eigen::Matrix<double, 3, 4>& h0,
+                      const Eigen::Matrix<double, 3, 4>& f0) {
+    double s[4], c[4];
+    SinCos4(g, s, c);
+    for (int i = 0; i < 4; ++i) {
+      H.col(i) = c[i] * h0.col(i) + s[i] * f0.col(i);
+      F.col(i) = c[i] * f0.col(i) - s[i] * h0.col(i);
+    }
+    A.noalias() = F * F.transpose();
+  }
+};
+
+using Kinematics4Fn = void (*)(const double*, const double*, const double*, double*, double*,
+                               double*);
+
+// Bit-identical H, F, A (NaN compared as NaN) of fn and the reference at random axes and angles,
+// with every tenth draw carrying one angle beyond the kernel's range (libm) or a NaN.
+void ExpectKinematicsBitIdentical(Kinematics4Fn fn, const char* what) {
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> u(-1, 1), a(-40, 40);
+  auto same = [](const double* x, const double* y, int n) {
+    for (int i = 0; i < n; ++i)
+      if (std::memcmp(&x[i], &y[i], sizeof(double)) != 0 && !(std::isnan(x[i]) && std::isnan(y[i])))
+        return false;
+    return true;
+  };
+  for (int k = 0; k < 50000; ++k) {
+    Eigen::Matrix<double, 3, 4> h0, f0, H, F;
+    Eigen::Matrix3d A;
+    for (int i = 0; i < 12; ++i) h0(i) = u(rng), f0(i) = u(rng);
+    double g[4];
+    for (double& gi : g) gi = a(rng);
+    if (k % 10 == 1) g[k % 4] = 1e7 * a(rng);
+    if (k % 100 == 3) g[(k / 100) % 4] = std::nan("");
+    fn(g, h0.data(), f0.data(), H.data(), F.data(), A.data());
+    const KinematicsReference ref(g, h0, f0);
+    ASSERT_TRUE(same(H.data(), ref.H.data(), 12)) << what << ": H at draw " << k;
+    ASSERT_TRUE(same(F.data(), ref.F.data(), 12)) << what << ": F at draw " << k;
+    ASSERT_TRUE(same(A.data(), ref.A.data(), 9)) << what << ": A at draw " << k << "\n"
+                                                 << A - ref.A;
+  }
+}
+
+TEST(Kinematics4, BitIdenticalToTheEigenExpressions) {
+  ExpectKinematicsBitIdentical(&cmglab::Kinematics4, "dispatched");
+  ExpectKinematicsBitIdentical(&cmglab::sincos_detail::Kinematics4Baseline, "baseline");
+  if (HasAvx2()) ExpectKinematicsBitIdentical(&cmglab::sincos_detail::Kinematics4Avx2, "avx2");
 }
 
 }  // namespace

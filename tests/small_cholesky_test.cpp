@@ -6,6 +6,7 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
+#include <cstring>
 #include <limits>
 #include <random>
 
@@ -79,6 +80,31 @@ TYPED_TEST(SmallCholeskyTest, RejectsIndefiniteSingularAndNonFinite) {
   EXPECT_FALSE(chol.Compute(inf));
   EXPECT_TRUE(chol.Compute(Mat::Identity()));
   EXPECT_TRUE(chol.ok());
+}
+
+// SolveRowsInPlace (rows as GCC vectors of four right-hand sides, the steering path's
+// FactorAndSolve) gives the bits of SolveInPlace, column by column.
+TYPED_TEST(SmallCholeskyTest, SolveOnRowsVectorsIsBitIdenticalToSolveInPlace) {
+  constexpr int n = TypeParam::value;
+  typedef double Row __attribute__((vector_size(32)));
+  std::mt19937_64 rng(13);
+  for (double condition : {1.0, 1e6, 1e12}) {
+    for (int trial = 0; trial < 500; ++trial) {
+      const auto A = RandomSpd<n>(rng, condition);
+      const Eigen::Matrix<double, n, 4> B = Eigen::Matrix<double, n, 4>::Random();
+      SmallCholesky<n> chol;
+      ASSERT_TRUE(chol.Compute(A));
+      Eigen::Matrix<double, n, 4> X = B;
+      chol.SolveInPlace(&X);
+      Row rows[n];
+      for (int i = 0; i < n; ++i) rows[i] = Row{B(i, 0), B(i, 1), B(i, 2), B(i, 3)};
+      chol.SolveRowsInPlace(rows);
+      for (int i = 0; i < n; ++i)
+        for (int c = 0; c < 4; ++c)
+          ASSERT_EQ(std::memcmp(&rows[i][c], &X(i, c), sizeof(double)), 0)
+              << "condition " << condition << " trial " << trial << " (" << i << ", " << c << ")";
+    }
+  }
 }
 
 }  // namespace

@@ -48,6 +48,11 @@ void ComputeKinematics(const ArrayModel<N>& m, const VecN<N>& gamma, Kinematics<
     throw std::invalid_argument("expected " + std::to_string(n) + " gimbal angles, got " +
                                 std::to_string(gamma.size()));
   }
+  if constexpr (N == 4) {
+    // One dispatched pass: SinCos4, eq. (3) and A, the same bits as the loop below (sincos4.hpp).
+    Kinematics4(gamma.data(), m.h0.data(), m.f0.data(), k->H.data(), k->F.data(), k->A.data());
+    return;
+  }
   k->H.resize(3, n);
   k->F.resize(3, n);
   // sin/cos four gimbals at a time (sincos4.hpp; ≤ 2 ulp, the same bits on every CPU).

@@ -25,6 +25,7 @@ class SmallCholesky {
   // Factorises from the lower triangle of A. Returns false if A is not positive definite.
   bool Compute(const Matrix& A) {
     ok_ = false;
+#pragma GCC unroll 8  // fully: the inner bounds become constants (GCC kept the loops otherwise)
     for (int j = 0; j < n; ++j) {
       // w_k = L_jk d_k for k < j, so d_j = A_jj − Σ L_jk w_k and L_ij = (A_ij − Σ L_ik w_k)/d_j.
       double w[n > 0 ? n : 1];
@@ -57,13 +58,30 @@ class SmallCholesky {
   void SolveInPlace(Eigen::MatrixBase<Derived>* b) const {
     Eigen::MatrixBase<Derived>& x = *b;
     const Eigen::Index m = x.cols();
+#pragma GCC unroll 8
     for (int i = 1; i < n; ++i)
       for (int k = 0; k < i; ++k)
         for (Eigen::Index c = 0; c < m; ++c) x(i, c) -= L_(i, k) * x(k, c);
+#pragma GCC unroll 8
     for (int i = n - 1; i >= 0; --i) {
       for (Eigen::Index c = 0; c < m; ++c) x(i, c) *= inv_d_[i];
       for (int k = i + 1; k < n; ++k)
         for (Eigen::Index c = 0; c < m; ++c) x(i, c) -= L_(k, i) * x(k, c);
+    }
+  }
+
+  // The same solve on B given by its rows: rows[i] is row i, of any type with scalar · and −=
+  // (double, or a GCC vector holding several right-hand sides). It performs the operations of
+  // SolveInPlace in the same order, so each column's result is the same bits.
+  template <typename Row>
+  void SolveRowsInPlace(Row* rows) const {
+#pragma GCC unroll 8
+    for (int i = 1; i < n; ++i)
+      for (int k = 0; k < i; ++k) rows[i] -= L_(i, k) * rows[k];
+#pragma GCC unroll 8
+    for (int i = n - 1; i >= 0; --i) {
+      rows[i] *= inv_d_[i];
+      for (int k = i + 1; k < n; ++k) rows[i] -= L_(k, i) * rows[k];
     }
   }
 

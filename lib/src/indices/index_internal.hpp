@@ -10,6 +10,28 @@ namespace cmglab::internal {
 template <int N>
 void ComputeDeterminantData(IndexWorkspace<N>* ws);
 
+// FtAdjH = Fᵀ Â H and, for Order::kHessian, FtAdjF = Fᵀ Â F and HtAdjH = Hᵀ Â H (needs
+// ComputeDeterminantData first). Fixed N = 4: one vectorised pass with the same bits as the
+// general path's Eigen products (which also fill the scratch adjH, adjF; N = 4 leaves them).
+template <int N>
+void ComputeAdjugateProducts(IndexWorkspace<N>* ws, Order order);
+
+namespace simd_detail {
+// The two variants of the N = 4 kernels (for tests). ComputeAdjugateProducts<4>: from Â (3×3) and
+// F, H (3×4), all column-major, FtAdjH and, with `hessian`, FtAdjF and HtAdjH (4×4). The AVX2 one
+// may only be called when sincos_detail::HasAvx2().
+void AdjugateProducts4Baseline(const double* adj, const double* F, const double* H, bool hessian,
+                               double* FtAdjH, double* FtAdjF, double* HtAdjH);
+void AdjugateProducts4Avx2(const double* adj, const double* F, const double* H, bool hessian,
+                           double* FtAdjH, double* FtAdjF, double* HtAdjH);
+// V3's gradient and, with `hessian`, Hessian (v3_log_det.cpp) for N = 4 from Â, F, H, d = max(det,
+// 0) and the divisor denom.
+void LogDetDerivatives4Baseline(const double* adj, const double* F, const double* H, double d,
+                                double denom, bool hessian, double* gradient, double* hess);
+void LogDetDerivatives4Avx2(const double* adj, const double* F, const double* H, double d,
+                            double denom, bool hessian, double* gradient, double* hess);
+}  // namespace simd_detail
+
 // Eigen-decomposition of A, σ_k, and, as `order` asks, ∂σ_k and ∂²σ_k for k = 1, 3 with the
 // group-mean rule at repeated singular values (docs/derivatives.md#repeated-singular-values), in
 // the given Hessian mode.

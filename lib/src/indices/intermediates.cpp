@@ -1,10 +1,13 @@
 // Intermediates shared by the indices: det/adjugate of A and singular-value derivatives.
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
+#include "cmglab/sincos4.hpp"
 #include "cmglab/symmetric_eigen3.hpp"
 #include "index_internal.hpp"
+#include "lanes4.hpp"
 
 namespace cmglab::internal {
 
@@ -33,6 +36,63 @@ void ComputeDeterminantData(IndexWorkspace<N>* ws) {
   ws->det_tol = 16 * kEps * a * a * a;
   ws->det_floored = std::max(ws->det, ws->det_tol);
 }
+
+namespace {
+
+// Fᵀ(ÂH) and, with `hessian`, Fᵀ(ÂF) and Hᵀ(ÂH), column-major 4×4.
+inline __attribute__((always_inline)) void AdjugateProducts(const double* adj, const double* F,
+                                                            const double* H, bool hessian,
+                                                            double* FtAdjH, double* FtAdjF,
+                                                            double* HtAdjH) {
+  using namespace lanes4;
+  V4d f[3], h[3], adj_h[3], c[4];
+  Rows(F, f);
+  Rows(H, h);
+  Mat3Times(adj, h, adj_h);
+  Product(f, adj_h, c);
+  StoreColumns(c, FtAdjH);
+  if (!hessian) return;
+  V4d adj_f[3];
+  Mat3Times(adj, f, adj_f);
+  Product(f, adj_f, c);
+  StoreColumns(c, FtAdjF);
+  Product(h, adj_h, c);
+  StoreColumns(c, HtAdjH);
+}
+
+}  // namespace
+
+namespace simd_detail {
+
+void AdjugateProducts4Baseline(const double* adj, const double* F, const double* H, bool hessian,
+                               double* FtAdjH, double* FtAdjF, double* HtAdjH) {
+  AdjugateProducts(adj, F, H, hessian, FtAdjH, FtAdjF, HtAdjH);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("avx2"))) void AdjugateProducts4Avx2(const double* adj, const double* F,
+                                                           const double* H, bool hessian,
+                                                           double* FtAdjH, double* FtAdjF,
+                                                           double* HtAdjH) {
+  AdjugateProducts(adj, F, H, hessian, FtAdjH, FtAdjF, HtAdjH);
+}
+#else
+void AdjugateProducts4Avx2(const double* adj, const double* F, const double* H, bool hessian,
+                           double* FtAdjH, double* FtAdjF, double* HtAdjH) {
+  AdjugateProducts(adj, F, H, hessian, FtAdjH, FtAdjF, HtAdjH);
+}
+#endif
+
+}  // namespace simd_detail
+
+namespace {
+using AdjugateProducts4Fn = void (*)(const double*, const double*, const double*, bool, double*,
+                                     double*, double*);
+AdjugateProducts4Fn ChooseAdjugateProducts4() {
+  return sincos_detail::HasAvx2() ? &simd_detail::AdjugateProducts4Avx2
+                                  : &simd_detail::AdjugateProducts4Baseline;
+}
+}  // namespace
 
 namespace {
 
@@ -158,8 +218,28 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
   }
 }
 
+template <int N>
+void ComputeAdjugateProducts(IndexWorkspace<N>* ws, Order order) {
+  const auto& F = ws->kin.F;
+  const auto& H = ws->kin.H;
+  if constexpr (N == 4) {
+    using Products = sincos_detail::Dispatch<AdjugateProducts4Fn, &ChooseAdjugateProducts4>;
+    Products::Call(ws->adj.data(), F.data(), H.data(), order == Order::kHessian, ws->FtAdjH.data(),
+                   ws->FtAdjF.data(), ws->HtAdjH.data());
+  } else {
+    ws->adjH.noalias() = ws->adj * H;
+    ws->FtAdjH.noalias() = F.transpose() * ws->adjH;
+    if (order != Order::kHessian) return;
+    ws->adjF.noalias() = ws->adj * F;
+    ws->FtAdjF.noalias() = F.transpose() * ws->adjF;
+    ws->HtAdjH.noalias() = H.transpose() * ws->adjH;
+  }
+}
+
 template void ComputeDeterminantData<4>(IndexWorkspace<4>*);
 template void ComputeDeterminantData<kDynamic>(IndexWorkspace<kDynamic>*);
+template void ComputeAdjugateProducts<4>(IndexWorkspace<4>*, Order);
+template void ComputeAdjugateProducts<kDynamic>(IndexWorkspace<kDynamic>*, Order);
 template void ComputeSigmaData<4>(IndexWorkspace<4>*, Order, HessianMode);
 template void ComputeSigmaData<kDynamic>(IndexWorkspace<kDynamic>*, Order, HessianMode);
 

@@ -15,14 +15,10 @@ void EvalDet(IndexWorkspace<N>& ws, Order order, const IndexOptions& options, In
   if (order != Order::kValue) {
     const auto& F = ws.kin.F;
     const auto& H = ws.kin.H;
-    ws.adjH.noalias() = ws.adj * H;
-    ws.FtAdjH.noalias() = F.transpose() * ws.adjH;
+    ComputeAdjugateProducts(&ws, order);
     out->gradient = ws.FtAdjH.diagonal();
     if (order == Order::kHessian) {
       const Mat3& A = ws.kin.A;
-      ws.adjF.noalias() = ws.adj * F;
-      ws.FtAdjF.noalias() = F.transpose() * ws.adjF;
-      ws.HtAdjH.noalias() = H.transpose() * ws.adjH;
       ws.FtF.noalias() = F.transpose() * F;
       ws.HtH.noalias() = H.transpose() * H;
       ws.FtH.noalias() = F.transpose() * H;

@@ -57,6 +57,22 @@ std::vector<LawParameter> DseaParameters();  // dsea.cpp
 // (reciprocal condition below 1e-14) or the result is not finite.
 bool SolveSymmetric3(const Mat3& A, const Vec3& b, Vec3* x);
 
+// SolveSymmetric3 with its Cholesky fast path inlined (the same operations, so the same bits and
+// the same answer): a rejected factorisation goes to SolveSymmetric3, whose Cholesky rejects it
+// again and which then tries its LDLᵀ.
+inline bool SolveSymmetric3Inline(const Mat3& A, const Vec3& b, Vec3* x) {
+  SmallCholesky<3> chol;
+  if (chol.Compute(A)) {
+    const Vec3& d = chol.Pivots();
+    if (d.minCoeff() >= 1e-14 * d.maxCoeff()) {
+      *x = b;
+      chol.SolveInPlace(x);
+      return x->allFinite();
+    }
+  }
+  return SolveSymmetric3(A, b, x);
+}
+
 // Y = B⁻¹Fᵀ and Bn = B⁻¹n by Cholesky; false (outputs untouched) if B is not positive definite.
 // Fixed N: the unrolled SmallCholesky (LDLᵀ); dynamic N: Eigen's LLT.
 template <int N>
@@ -65,12 +81,16 @@ bool FactorAndSolve(const MatN<N>& B, const Mat3N<N>& F, const VecN<N>& n,
   if constexpr (N != kDynamic) {
     SmallCholesky<N> chol;
     if (!chol.Compute(B)) return false;
-    Eigen::Matrix<double, N, 4> r;  // [Fᵀ n], solved together
-    r.template leftCols<3>() = F.transpose();
-    r.col(3) = n;
-    chol.SolveInPlace(&r);
-    *Y = r.template leftCols<3>();
-    *Bn = r.col(3);
+    // [Fᵀ n] solved together, one row (f_iᵀ, n_i) per vector: the four right-hand sides side by
+    // side in one GCC vector, the same operations per column as SolveInPlace.
+    typedef double Row __attribute__((vector_size(32)));
+    Row r[N];
+    for (int i = 0; i < N; ++i) r[i] = Row{F(0, i), F(1, i), F(2, i), n[i]};
+    chol.SolveRowsInPlace(r);
+    for (int i = 0; i < N; ++i) {
+      for (int c = 0; c < 3; ++c) (*Y)(i, c) = r[i][c];
+      (*Bn)[i] = r[i][3];
+    }
   } else {
     Eigen::LLT<MatN<N>> llt(B);
     if (llt.info() != Eigen::Success) return false;

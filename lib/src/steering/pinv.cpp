@@ -10,7 +10,7 @@ struct PinvRule {
                                            SteerWorkspace<N>* ws, SteerResult<N>* out) {
     const auto& k = ws->index.kin;
     Vec3 w;
-    if (SolveSymmetric3(k.A, u, &w)) {
+    if (SolveSymmetric3Inline(k.A, u, &w)) {
       out->rates.noalias() = k.F.transpose() * w;
     } else {
       out->rates = PseudoInverseRates<N>(k.F, u);
