@@ -12,6 +12,9 @@
 //   V1|V2|V4|V6_value, V1|V2|V4|V6_hessian (exact mode)      EvaluateIndex<4>
 //   pinv | lee_V3                                            SteeringLaw<4>::Compute, rates only
 //   kinematics                                               ComputeKinematics<4>
+//   torque_evaluate | torque_sequence                        a Monte Carlo-like torque profile
+//                                      (3 channels × 2 sinusoids) at t = k·dt: TorqueProfile's
+//                                      Evaluate (libm sin) or its Sequence (recurrence)
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
@@ -20,6 +23,7 @@
 #include <vector>
 
 #include "cmglab/indices/index.hpp"
+#include "cmglab/sim/torque_profile.hpp"
 #include "cmglab/singularity/classify.hpp"
 #include "cmglab/singularity/surfaces.hpp"
 #include "cmglab/steering/law.hpp"
@@ -113,6 +117,25 @@ void Kin(long count) {
   }
 }
 
+void Torque(bool sequence, long count) {
+  TorqueProfile p = TorqueProfile::Constant(Vec3::Zero());
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> a(0.2, 0.6), w(1, 3), phi(-3.14, 3.14);
+  for (int c = 0; c < 3; ++c)
+    for (int j = 0; j < 2; ++j) p.AddSinusoid(c, a(rng), w(rng), phi(rng));
+  const double dt = 0.001;
+  TorqueProfile::Sequence seq(p, dt);
+  double out[3];
+  for (long k = 0; k < count; ++k) {
+    if (sequence) {
+      seq.Evaluate(k, out);
+    } else {
+      p.Evaluate(k * dt, out);
+    }
+    g_sink += out[0] + out[1] + out[2];
+  }
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -131,6 +154,8 @@ int main(int argc, char** argv) {
     Law("lee", count);
   } else if (row == "kinematics") {
     Kin(count);
+  } else if (row == "torque_evaluate" || row == "torque_sequence") {
+    Torque(row == "torque_sequence", count);
   } else if ((what == "value" || what == "hessian") &&
              (idx == "V1" || idx == "V2" || idx == "V4" || idx == "V6")) {
     Index(IndexIdFromString(idx), what == "value" ? Order::kValue : Order::kHessian, count);

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <limits>
 #include <numbers>
 #include <stdexcept>
 
@@ -156,6 +158,53 @@ TEST(TorqueProfile, BuildersRejectBadInput) {
   EXPECT_THROW(TorqueProfile::Sinusoids(Vec3::Zero(), Eigen::Vector2d::Zero(), Vec3::Zero()),
                std::invalid_argument);
   EXPECT_THROW(TorqueProfile(4)(0.0), std::logic_error);  // a Vec3 of a 4-channel profile
+}
+
+// Sequence (the recurrence of the fixed-step loops) against Evaluate at t_k = k·dt: within the
+// bound of the header at every step, exact at the anchors, and after a jump in k; constants and
+// tables as Evaluate adds them.
+TEST(TorqueProfileSequence, RecurrenceStaysWithinItsDriftBoundOfEvaluate) {
+  constexpr double kEps = std::numeric_limits<double>::epsilon();
+  TorqueProfile p = TorqueProfile::Constant(Vec3(0.1, 0, 0));
+  p.AddSinusoid(0, 0.6, 3.0, 2.5).AddSinusoid(0, 0.2, 1.0, -1.0);
+  p.AddSinusoid(1, 0.5, 2.2, 0.3).AddSinusoid(1, 0.4, 50.0, -3.0);  // ω dt = 0.05 per step
+  p.AddSinusoid(2, 1.0, std::sqrt(3.0), 0.0).AddSinusoid(2, 0.3, 1.7, 3.1);
+  const double dt = 1e-3;
+  TorqueProfile::Sequence seq(p, dt);
+  double worst = 0;  // |Sequence − Evaluate| / (ε Σ|a|)
+  for (long k = 0; k <= 20000; ++k) {
+    double a[3], b[3];
+    seq.Evaluate(k, a);
+    p.Evaluate(k * dt, b);
+    for (int c = 0; c < 3; ++c) {
+      double amplitude = 0, angle = 0;
+      for (const auto& s : p.sinusoids(c)) {
+        amplitude += std::abs(s.amplitude);
+        angle = std::max(angle, std::abs(s.frequency * (k * dt) + s.phase));
+      }
+      const double bound =
+          kEps * amplitude * (4 * TorqueProfile::Sequence::kAnchorEvery + 2 * angle);
+      ASSERT_LE(std::abs(a[c] - b[c]), bound) << "step " << k << " channel " << c;
+      if (k % TorqueProfile::Sequence::kAnchorEvery == 0) {
+        ASSERT_EQ(a[c], b[c]) << "anchor " << k;
+      }
+      worst = std::max(worst, std::abs(a[c] - b[c]) / (kEps * amplitude));
+    }
+  }
+  std::printf("Sequence vs Evaluate over 20000 steps: worst %.1f eps * sum|a|\n", worst);
+  double a[3], b[3];
+  seq.Evaluate(777, a);  // not the next step: re-anchored, exact
+  p.Evaluate(777 * dt, b);
+  for (int c = 0; c < 3; ++c) EXPECT_EQ(a[c], b[c]);
+  TorqueProfile table = TorqueProfile::Constant(Vec3(1, 2, 3));
+  table.SetTable({0.0, 1.0}, Eigen::MatrixXd::Ones(2, 3), TorqueProfile::Interpolation::kLinear);
+  TorqueProfile::Sequence seq_table(table, 0.25);
+  for (long k = 0; k < 8; ++k) {
+    seq_table.Evaluate(k, a);
+    table.Evaluate(k * 0.25, b);
+    for (int c = 0; c < 3; ++c) EXPECT_EQ(a[c], b[c]);
+  }
+  EXPECT_THROW(TorqueProfile::Sequence(p, 0.0), std::invalid_argument);
 }
 
 }  // namespace

@@ -169,6 +169,60 @@ void TorqueProfile::Evaluate(double t, double* out) const {
   }
 }
 
+TorqueProfile::Sequence::Sequence(const TorqueProfile& profile, double dt)
+    : profile_(profile), dt_(dt) {
+  if (!(dt > 0) || !std::isfinite(dt))
+    throw std::invalid_argument("torque profile sequence: dt must be a positive number");
+  for (const auto& channel : profile.terms_)
+    for (const Sinusoid& s : channel) {
+      const double step = s.frequency * dt;
+      terms_.push_back({s.amplitude, 0.0, 1.0, std::sin(step), std::cos(step)});
+    }
+}
+
+// sin and cos of ω t_k + φ from libm, the argument formed as Evaluate forms it.
+void TorqueProfile::Sequence::Anchor(long k) {
+  const double t = k * dt_;
+  size_t j = 0;
+  for (const auto& channel : profile_.terms_)
+    for (const Sinusoid& s : channel) {
+      const double x = s.frequency * t + s.phase;
+      terms_[j].sin = std::sin(x);
+      terms_[j].cos = std::cos(x);
+      ++j;
+    }
+}
+
+void TorqueProfile::Sequence::Evaluate(long k, double* out) {
+  if (k != last_ + 1 || k % kAnchorEvery == 0) {
+    Anchor(k);
+  } else {
+    // sin(θ + δ) = sin θ cos δ + cos θ sin δ, cos(θ + δ) = cos θ cos δ − sin θ sin δ.
+    for (Term& term : terms_) {
+      const double s = term.sin * term.cos_step + term.cos * term.sin_step;
+      term.cos = term.cos * term.cos_step - term.sin * term.sin_step;
+      term.sin = s;
+    }
+  }
+  last_ = k;
+  const double t = k * dt_;
+  size_t j = 0;
+  for (int c = 0; c < profile_.channels(); ++c) {
+    bool started = profile_.has_constant_[c] != 0;
+    double v = started ? profile_.constant_[c] : 0.0;
+    for (size_t m = 0; m < profile_.terms_[c].size(); ++m, ++j) {
+      const double x = terms_[j].amplitude * terms_[j].sin;
+      v = started ? v + x : x;
+      started = true;
+    }
+    if (profile_.has_table()) {
+      const double x = profile_.TableValue(c, t);
+      v = started ? v + x : x;
+    }
+    out[c] = v;
+  }
+}
+
 Vec3 TorqueProfile::operator()(double t) const {
   if (channels() != 3)
     throw std::logic_error("torque profile: a Vec3 asked of a " + std::to_string(channels()) +

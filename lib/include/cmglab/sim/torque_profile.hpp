@@ -67,6 +67,35 @@ class TorqueProfile {
 
   // p(t) into out[0…channels−1].
   void Evaluate(double t, double* out) const;
+
+  // p(t_k) at the steps t_k = k·dt of a fixed-step loop, k = 0, 1, 2, …: each sinusoid's sin and
+  // cos are advanced by the angle-addition recurrence (the angle grows by ω·dt per step, two
+  // products and a sum each) instead of a libm sin per term and step, and re-anchored with libm at
+  // every kAnchorEvery-th step and at any k that does not follow the previous one. Between anchors
+  // the recurrence's rounding adds at most 3ε per step (the rotation has norm 1 ± 2ε), and the
+  // angle j·fl(ω dt) differs from Evaluate's fl(ω fl(k dt)) + φ by Evaluate's own rounding of its
+  // argument, so per channel |Sequence − Evaluate(k·dt)| ≤ ε Σ|a| (4 kAnchorEvery + 2|ω t_k + φ|)
+  // (tests/torque_profile_test.cpp asserts it and prints the worst drift). The constant and the
+  // table are added as Evaluate adds them, in its order. One Sequence per loop (it has state); the
+  // profile must outlive it.
+  class Sequence {
+   public:
+    static constexpr long kAnchorEvery = 64;
+    // Throws std::invalid_argument unless dt is finite and positive.
+    Sequence(const TorqueProfile& profile, double dt);
+    // p(k·dt) into out[0…channels−1].
+    void Evaluate(long k, double* out);
+
+   private:
+    struct Term {
+      double amplitude, sin, cos, sin_step, cos_step;
+    };
+    void Anchor(long k);
+    const TorqueProfile& profile_;
+    double dt_;
+    long last_ = -2;
+    std::vector<Term> terms_;  // every sinusoid, channel by channel in the profile's order
+  };
   // p(t) of a three-channel profile (torques, rates); throws std::logic_error for any other.
   Vec3 operator()(double t) const;
   // Exact first and second time derivatives (constants drop out; a linear table contributes its
