@@ -266,6 +266,31 @@ TEST(FourLaneKernels, AdjugateProductsAndV3DerivativesMatchEigenBitForBit) {
   }
 }
 
+TEST(FourLaneKernels, TransposeTimesAndRowNormsMatchEigenBitForBit) {
+  using namespace internal::simd_detail;
+  std::mt19937_64 rng(Seed("four-lane-transpose-times"));
+  std::uniform_real_distribution<double> u(-1, 1);
+  const bool avx2 = sincos_detail::HasAvx2();
+  for (int s = 0; s < 20000; ++s) {
+    Eigen::Matrix3d X;
+    ThreeByFour M;
+    for (int i = 0; i < 9; ++i) X(i) = u(rng);
+    for (int i = 0; i < 12; ++i) M(i) = u(rng);
+    ThreeByFour xtm;
+    xtm.noalias() = X.transpose() * M;  // intermediates.cpp, general path
+    Eigen::Vector3d norms;
+    for (int k = 0; k < 3; ++k) norms[k] = xtm.row(k).squaredNorm();
+    for (int variant = 0; variant < (avx2 ? 2 : 1); ++variant) {
+      ThreeByFour got;
+      Eigen::Vector3d got_norms;
+      (variant ? TransposeTimes4Avx2 : TransposeTimes4Baseline)(X.data(), M.data(), got.data(),
+                                                                got_norms.data());
+      ASSERT_TRUE(SameBits(got.data(), xtm.data(), 12)) << variant << " draw " << s;
+      ASSERT_TRUE(SameBits(got_norms.data(), norms.data(), 3)) << variant << " draw " << s;
+    }
+  }
+}
+
 // The same through EvaluateIndex: V3 for N = 4 (kernel) equals the general formula on the
 // workspace's Â, det, with and without the limiter.
 TEST(FourLaneKernels, V3OfFourGimbalsEqualsItsGeneralFormulaBitForBit) {

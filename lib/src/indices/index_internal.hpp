@@ -24,6 +24,10 @@ void AdjugateProducts4Baseline(const double* adj, const double* F, const double*
                                double* FtAdjH, double* FtAdjF, double* HtAdjH);
 void AdjugateProducts4Avx2(const double* adj, const double* F, const double* H, bool hessian,
                            double* FtAdjH, double* FtAdjF, double* HtAdjH);
+// Xᵀ M (3×4) for the eigenvectors X (3×3) and M = F or H, and the squared norms of its rows if
+// squared_norms is not null (ComputeSigmaData for N = 4).
+void TransposeTimes4Baseline(const double* X, const double* M, double* XtM, double* squared_norms);
+void TransposeTimes4Avx2(const double* X, const double* M, double* XtM, double* squared_norms);
 // V3's gradient and, with `hessian`, Hessian (v3_log_det.cpp) for N = 4 from Â, F, H, d = max(det,
 // 0) and the divisor denom.
 void LogDetDerivatives4Baseline(const double* adj, const double* F, const double* H, double d,

@@ -60,9 +60,36 @@ inline __attribute__((always_inline)) void AdjugateProducts(const double* adj, c
   StoreColumns(c, HtAdjH);
 }
 
+// Xᵀ M (column-major 3×4) for the eigenvectors X (3×3) and M = F or H, and with `squared_norms`
+// the squared norms of its rows.
+inline __attribute__((always_inline)) void TransposeTimes(const double* X, const double* M,
+                                                          double* XtM, double* squared_norms) {
+  using namespace lanes4;
+  V4d m[3], xtm[3];
+  Rows(M, m);
+  Mat3TransposeTimes(X, m, xtm);
+  StoreRows(xtm, XtM);
+  if (squared_norms) RowSquaredNorms(xtm, squared_norms);
+}
+
 }  // namespace
 
 namespace simd_detail {
+
+void TransposeTimes4Baseline(const double* X, const double* M, double* XtM, double* squared_norms) {
+  TransposeTimes(X, M, XtM, squared_norms);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("avx2"))) void TransposeTimes4Avx2(const double* X, const double* M,
+                                                         double* XtM, double* squared_norms) {
+  TransposeTimes(X, M, XtM, squared_norms);
+}
+#else
+void TransposeTimes4Avx2(const double* X, const double* M, double* XtM, double* squared_norms) {
+  TransposeTimes(X, M, XtM, squared_norms);
+}
+#endif
 
 void AdjugateProducts4Baseline(const double* adj, const double* F, const double* H, bool hessian,
                                double* FtAdjH, double* FtAdjF, double* HtAdjH) {
@@ -92,6 +119,26 @@ AdjugateProducts4Fn ChooseAdjugateProducts4() {
   return sincos_detail::HasAvx2() ? &simd_detail::AdjugateProducts4Avx2
                                   : &simd_detail::AdjugateProducts4Baseline;
 }
+using TransposeTimes4Fn = void (*)(const double*, const double*, double*, double*);
+TransposeTimes4Fn ChooseTransposeTimes4() {
+  return sincos_detail::HasAvx2() ? &simd_detail::TransposeTimes4Avx2
+                                  : &simd_detail::TransposeTimes4Baseline;
+}
+
+// ws->XtM = Xᵀ M (and the squared norms of its rows into `squared_norms`, if given): the
+// four-lane kernel for N = 4 (the same bits), Eigen otherwise.
+template <int N>
+inline void TransposeTimesX(IndexWorkspace<N>* ws, const Mat3N<N>& M, Mat3N<N>* XtM,
+                            Vec3* squared_norms) {
+  if constexpr (N == 4) {
+    sincos_detail::Dispatch<TransposeTimes4Fn, &ChooseTransposeTimes4>::Call(
+        ws->X.data(), M.data(), XtM->data(), squared_norms ? squared_norms->data() : nullptr);
+  } else {
+    XtM->noalias() = ws->X.transpose() * M;
+    if (squared_norms)
+      for (int k = 0; k < 3; ++k) (*squared_norms)[k] = XtM->row(k).squaredNorm();
+  }
+}
 }  // namespace
 
 namespace {
@@ -105,8 +152,7 @@ inline void SortedEigenpairs(IndexWorkspace<N>* ws) {
   SymmetricEigen3 es;
   es.Compute(ws->kin.A);
   ws->X = es.vectors();
-  ws->XtF.noalias() = ws->X.transpose() * ws->kin.F;
-  for (int k = 0; k < 3; ++k) ws->lambda[k] = ws->XtF.row(k).squaredNorm();
+  TransposeTimesX(ws, ws->kin.F, &ws->XtF, &ws->lambda);
   // Keep the order descending (Rayleigh quotients may swap within rounding of a repeated pair).
   auto order2 = [&](int i, int j) {
     if (ws->lambda[i] < ws->lambda[j]) {
@@ -200,7 +246,7 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
   if (order == Order::kValue) return;
 
   const int n = static_cast<int>(ws->kin.F.cols());
-  ws->XtH.noalias() = ws->X.transpose() * ws->kin.H;
+  TransposeTimesX(ws, ws->kin.H, &ws->XtH, nullptr);
   ws->dsigma.resize(3, n);
   ws->dsigma.setZero();
   for (int k : {0, 2}) {

@@ -45,6 +45,29 @@ CMGLAB_LANES4_INLINE void Mat3Times(const double* S, const V4d m[3], V4d out[3])
   }
 }
 
+// Rows of Sᵀ M = Σ_k S(k, r) M(k, ·) for a column-major 3×3 S, in the order of Eigen's
+// Sᵀ · (3×4) product: (p0 + p1) + p2 for every row.
+CMGLAB_LANES4_INLINE void Mat3TransposeTimes(const double* S, const V4d m[3], V4d out[3]) {
+  for (int r = 0; r < 3; ++r)
+    out[r] = (S[3 * r] * m[0] + S[3 * r + 1] * m[1]) + S[3 * r + 2] * m[2];
+}
+
+// A column-major 3×4 matrix from its rows (the inverse of Rows).
+CMGLAB_LANES4_INLINE void StoreRows(const V4d row[3], double* m) {
+  Store(CMGLAB_SHUF(CMGLAB_SHUF(row[0], row[1], 0, 4, 0, 1), row[2], 0, 1, 4, 3), m);
+  Store(CMGLAB_SHUF(CMGLAB_SHUF(row[1], row[2], 1, 5, 2, 6), row[0], 0, 1, 6, 2), m + 4);
+  Store(CMGLAB_SHUF(CMGLAB_SHUF(row[2], row[0], 2, 7, 3, 3), row[1], 0, 1, 7, 3), m + 8);
+}
+
+// The squared norm of each row, (a0² + a1²) + (a2² + a3²) as Eigen's squaredNorm of a 4-row.
+CMGLAB_LANES4_INLINE void RowSquaredNorms(const V4d row[3], double* norms) {
+  for (int r = 0; r < 3; ++r) {
+    const V4d a = row[r] * row[r];
+    const V4d pairs = a + CMGLAB_SHUF(a, a, 1, 0, 3, 2);
+    norms[r] = pairs[0] + pairs[2];
+  }
+}
+
 // Column j of Lᵀ R (4×4) for the rows l of L and r of R (3×4): Σ_k L(k, ·) R(k, j) in the order of
 // Eigen's 4×3 · 3×4 product, (q0 + q1) + q2.
 template <int j>
