@@ -148,7 +148,7 @@ inline __attribute__((always_inline)) void KinematicsKernel(const V4d& s, const 
 // four lanes and one reduction.
 inline __attribute__((always_inline)) bool InRange(const V4d& x) {
   const V4l magnitude = {~0ull >> 1, ~0ull >> 1, ~0ull >> 1, ~0ull >> 1};
-  const V4s ok = (V4d)((V4l)x & magnitude) <= kSinCos4MaxArgument;
+  const V4s ok = (V4s)((V4d)((V4l)x & magnitude) <= kSinCos4MaxArgument);
   const V4s both = ok & CMGLAB_SHUF(ok, ok, 2, 3, 0, 1);
   return (both[0] & both[1]) != 0;
 }
