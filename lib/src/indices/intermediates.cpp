@@ -1,10 +1,13 @@
 // Intermediates shared by the indices: det/adjugate of A and singular-value derivatives.
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <utility>
 
+#include "cmglab/sincos4.hpp"
 #include "cmglab/symmetric_eigen3.hpp"
 #include "index_internal.hpp"
+#include "lanes4.hpp"
 
 namespace cmglab::internal {
 
@@ -36,6 +39,110 @@ void ComputeDeterminantData(IndexWorkspace<N>* ws) {
 
 namespace {
 
+// Fᵀ(ÂH) and, with `hessian`, Fᵀ(ÂF) and Hᵀ(ÂH), column-major 4×4.
+inline __attribute__((always_inline)) void AdjugateProducts(const double* adj, const double* F,
+                                                            const double* H, bool hessian,
+                                                            double* FtAdjH, double* FtAdjF,
+                                                            double* HtAdjH) {
+  using namespace lanes4;
+  V4d f[3], h[3], adj_h[3], c[4];
+  Rows(F, f);
+  Rows(H, h);
+  Mat3Times(adj, h, adj_h);
+  Product(f, adj_h, c);
+  StoreColumns(c, FtAdjH);
+  if (!hessian) return;
+  V4d adj_f[3];
+  Mat3Times(adj, f, adj_f);
+  Product(f, adj_f, c);
+  StoreColumns(c, FtAdjF);
+  Product(h, adj_h, c);
+  StoreColumns(c, HtAdjH);
+}
+
+// Xᵀ M (column-major 3×4) for the eigenvectors X (3×3) and M = F or H, and with `squared_norms`
+// the squared norms of its rows.
+inline __attribute__((always_inline)) void TransposeTimes(const double* X, const double* M,
+                                                          double* XtM, double* squared_norms) {
+  using namespace lanes4;
+  V4d m[3], xtm[3];
+  Rows(M, m);
+  Mat3TransposeTimes(X, m, xtm);
+  StoreRows(xtm, XtM);
+  if (squared_norms) RowSquaredNorms(xtm, squared_norms);
+}
+
+}  // namespace
+
+namespace simd_detail {
+
+void TransposeTimes4Baseline(const double* X, const double* M, double* XtM, double* squared_norms) {
+  TransposeTimes(X, M, XtM, squared_norms);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("avx2"))) void TransposeTimes4Avx2(const double* X, const double* M,
+                                                         double* XtM, double* squared_norms) {
+  TransposeTimes(X, M, XtM, squared_norms);
+}
+#else
+void TransposeTimes4Avx2(const double* X, const double* M, double* XtM, double* squared_norms) {
+  TransposeTimes(X, M, XtM, squared_norms);
+}
+#endif
+
+void AdjugateProducts4Baseline(const double* adj, const double* F, const double* H, bool hessian,
+                               double* FtAdjH, double* FtAdjF, double* HtAdjH) {
+  AdjugateProducts(adj, F, H, hessian, FtAdjH, FtAdjF, HtAdjH);
+}
+
+#if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
+__attribute__((target("avx2"))) void AdjugateProducts4Avx2(const double* adj, const double* F,
+                                                           const double* H, bool hessian,
+                                                           double* FtAdjH, double* FtAdjF,
+                                                           double* HtAdjH) {
+  AdjugateProducts(adj, F, H, hessian, FtAdjH, FtAdjF, HtAdjH);
+}
+#else
+void AdjugateProducts4Avx2(const double* adj, const double* F, const double* H, bool hessian,
+                           double* FtAdjH, double* FtAdjF, double* HtAdjH) {
+  AdjugateProducts(adj, F, H, hessian, FtAdjH, FtAdjF, HtAdjH);
+}
+#endif
+
+}  // namespace simd_detail
+
+namespace {
+using AdjugateProducts4Fn = void (*)(const double*, const double*, const double*, bool, double*,
+                                     double*, double*);
+AdjugateProducts4Fn ChooseAdjugateProducts4() {
+  return sincos_detail::HasAvx2() ? &simd_detail::AdjugateProducts4Avx2
+                                  : &simd_detail::AdjugateProducts4Baseline;
+}
+using TransposeTimes4Fn = void (*)(const double*, const double*, double*, double*);
+TransposeTimes4Fn ChooseTransposeTimes4() {
+  return sincos_detail::HasAvx2() ? &simd_detail::TransposeTimes4Avx2
+                                  : &simd_detail::TransposeTimes4Baseline;
+}
+
+// ws->XtM = Xᵀ M (and the squared norms of its rows into `squared_norms`, if given): the
+// four-lane kernel for N = 4 (the same bits), Eigen otherwise.
+template <int N>
+inline void TransposeTimesX(IndexWorkspace<N>* ws, const Mat3N<N>& M, Mat3N<N>* XtM,
+                            Vec3* squared_norms) {
+  if constexpr (N == 4) {
+    sincos_detail::Dispatch<TransposeTimes4Fn, &ChooseTransposeTimes4>::Call(
+        ws->X.data(), M.data(), XtM->data(), squared_norms ? squared_norms->data() : nullptr);
+  } else {
+    XtM->noalias() = ws->X.transpose() * M;
+    if (squared_norms)
+      for (int k = 0; k < 3; ++k) (*squared_norms)[k] = XtM->row(k).squaredNorm();
+  }
+}
+}  // namespace
+
+namespace {
+
 // Eigenvectors of A (closed form, symmetric_eigen3.hpp), then each eigenvalue as the Rayleigh
 // quotient λ_k = x_kᵀ F Fᵀ x_k = ‖Fᵀx_k‖², computed from F rather than from the rounded A:
 // σ3 then carries an absolute error O(ε‖F‖), as an SVD of F would, instead of O(ε‖A‖/σ3).
@@ -45,8 +152,7 @@ inline void SortedEigenpairs(IndexWorkspace<N>* ws) {
   SymmetricEigen3 es;
   es.Compute(ws->kin.A);
   ws->X = es.vectors();
-  ws->XtF.noalias() = ws->X.transpose() * ws->kin.F;
-  for (int k = 0; k < 3; ++k) ws->lambda[k] = ws->XtF.row(k).squaredNorm();
+  TransposeTimesX(ws, ws->kin.F, &ws->XtF, &ws->lambda);
   // Keep the order descending (Rayleigh quotients may swap within rounding of a repeated pair).
   auto order2 = [&](int i, int j) {
     if (ws->lambda[i] < ws->lambda[j]) {
@@ -140,7 +246,7 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
   if (order == Order::kValue) return;
 
   const int n = static_cast<int>(ws->kin.F.cols());
-  ws->XtH.noalias() = ws->X.transpose() * ws->kin.H;
+  TransposeTimesX(ws, ws->kin.H, &ws->XtH, nullptr);
   ws->dsigma.resize(3, n);
   ws->dsigma.setZero();
   for (int k : {0, 2}) {
@@ -158,8 +264,28 @@ void ComputeSigmaData(IndexWorkspace<N>* ws, Order order, HessianMode mode) {
   }
 }
 
+template <int N>
+void ComputeAdjugateProducts(IndexWorkspace<N>* ws, Order order) {
+  const auto& F = ws->kin.F;
+  const auto& H = ws->kin.H;
+  if constexpr (N == 4) {
+    using Products = sincos_detail::Dispatch<AdjugateProducts4Fn, &ChooseAdjugateProducts4>;
+    Products::Call(ws->adj.data(), F.data(), H.data(), order == Order::kHessian, ws->FtAdjH.data(),
+                   ws->FtAdjF.data(), ws->HtAdjH.data());
+  } else {
+    ws->adjH.noalias() = ws->adj * H;
+    ws->FtAdjH.noalias() = F.transpose() * ws->adjH;
+    if (order != Order::kHessian) return;
+    ws->adjF.noalias() = ws->adj * F;
+    ws->FtAdjF.noalias() = F.transpose() * ws->adjF;
+    ws->HtAdjH.noalias() = H.transpose() * ws->adjH;
+  }
+}
+
 template void ComputeDeterminantData<4>(IndexWorkspace<4>*);
 template void ComputeDeterminantData<kDynamic>(IndexWorkspace<kDynamic>*);
+template void ComputeAdjugateProducts<4>(IndexWorkspace<4>*, Order);
+template void ComputeAdjugateProducts<kDynamic>(IndexWorkspace<kDynamic>*, Order);
 template void ComputeSigmaData<4>(IndexWorkspace<4>*, Order, HessianMode);
 template void ComputeSigmaData<kDynamic>(IndexWorkspace<kDynamic>*, Order, HessianMode);
 
