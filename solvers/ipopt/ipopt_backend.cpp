@@ -227,13 +227,6 @@ std::unique_ptr<FormulationSolver> MakeIpoptFormulationSolver(const FormulationS
 }
 
 // Eq. (8) is an Eq8Formulation solved by the formulation adapter above.
-template <int N>
-std::unique_ptr<SolverBackend<N>> MakeIpoptBackend(const SolverOptions& o) {
-  std::string error;
-  if (!o.IsValid(&error)) throw std::invalid_argument("ipopt back-end: " + error);
-  return MakeFormulationBackend<N>(MakeIpoptFormulationSolver(FormulationOptionsFor(o)), o);
-}
-template std::unique_ptr<SolverBackend<4>> MakeIpoptBackend<4>(const SolverOptions&);
-template std::unique_ptr<SolverBackend<kDynamic>> MakeIpoptBackend<kDynamic>(const SolverOptions&);
+CMGLAB_DEFINE_FORMULATION_SOLVER_BACKEND(MakeIpoptBackend, MakeIpoptFormulationSolver)
 
 }  // namespace cmglab::solvers

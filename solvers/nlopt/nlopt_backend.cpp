@@ -197,13 +197,6 @@ std::unique_ptr<FormulationSolver> MakeNloptFormulationSolver(const FormulationS
 }
 
 // Eq. (8) is an Eq8Formulation solved by the formulation adapter above.
-template <int N>
-std::unique_ptr<SolverBackend<N>> MakeNloptBackend(const SolverOptions& o) {
-  std::string error;
-  if (!o.IsValid(&error)) throw std::invalid_argument("nlopt back-end: " + error);
-  return MakeFormulationBackend<N>(MakeNloptFormulationSolver(FormulationOptionsFor(o)), o);
-}
-template std::unique_ptr<SolverBackend<4>> MakeNloptBackend<4>(const SolverOptions&);
-template std::unique_ptr<SolverBackend<kDynamic>> MakeNloptBackend<kDynamic>(const SolverOptions&);
+CMGLAB_DEFINE_FORMULATION_SOLVER_BACKEND(MakeNloptBackend, MakeNloptFormulationSolver)
 
 }  // namespace cmglab::solvers

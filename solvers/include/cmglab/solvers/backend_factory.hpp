@@ -22,3 +22,14 @@
   }                                                                       \
   template std::unique_ptr<SolverBackend<4>> fn<4>(const SolverOptions&); \
   template std::unique_ptr<SolverBackend<kDynamic>> fn<kDynamic>(const SolverOptions&);
+
+// For an adapter whose eq. (8) is the Eq8Formulation solved by its formulation solver
+// (cmglab/steering/eq8_formulation.hpp, included by its .cpp): fn<N>(options) is
+// MakeFormulationBackend<N>(make_solver(FormulationOptionsFor(options)), options).
+#define CMGLAB_DEFINE_FORMULATION_SOLVER_BACKEND(fn, make_solver)                           \
+  template <int N>                                                                          \
+  std::unique_ptr<SolverBackend<N>> fn(const SolverOptions& options) {                      \
+    return MakeFormulationBackend<N>(make_solver(FormulationOptionsFor(options)), options); \
+  }                                                                                         \
+  template std::unique_ptr<SolverBackend<4>> fn<4>(const SolverOptions&);                   \
+  template std::unique_ptr<SolverBackend<kDynamic>> fn<kDynamic>(const SolverOptions&);
