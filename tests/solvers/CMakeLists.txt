@@ -1,5 +1,6 @@
 # Tests of eq. (8): the core problem description and SolverLaw (core only, with stand-in
-# back-ends), the receding-horizon formulation and the mpc law (mpc_test), and
+# back-ends), eq. (8) as a formulation with rate bounds and its penalty and least-squares forms
+# (eq8_formulation_test), the receding-horizon formulation and the mpc law (mpc_test), and
 # every compiled back-end (one suite, instantiated per back-end name; it
 # instantiates nothing when all three are off). Added by tests/CMakeLists.txt when cmglab_solvers
 # exists. One program, one unity translation unit (cmglab_add_test_program).
