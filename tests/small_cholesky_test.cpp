@@ -6,12 +6,20 @@
 #include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
 #include <Eigen/QR>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <random>
 
 namespace cmglab {
 namespace {
+
+// The bits of a double (a vector lane has no address to compare with memcmp under clang).
+std::uint64_t BitsOf(double x) {
+  std::uint64_t b;
+  std::memcpy(&b, &x, sizeof b);
+  return b;
+}
 
 template <int n>
 Eigen::Matrix<double, n, n> RandomSpd(std::mt19937_64& rng, double condition) {
@@ -101,7 +109,7 @@ TYPED_TEST(SmallCholeskyTest, SolveOnRowsVectorsIsBitIdenticalToSolveInPlace) {
       chol.SolveRowsInPlace(rows);
       for (int i = 0; i < n; ++i)
         for (int c = 0; c < 4; ++c)
-          ASSERT_EQ(std::memcmp(&rows[i][c], &X(i, c), sizeof(double)), 0)
+          ASSERT_EQ(BitsOf(rows[i][c]), BitsOf(X(i, c)))
               << "condition " << condition << " trial " << trial << " (" << i << ", " << c << ")";
     }
   }

@@ -134,15 +134,6 @@ TEST(MpcFormulation, StructuresAreLowerTriangularWithoutDuplicates) {
   EXPECT_LE(g.cwiseAbs().maxCoeff(), 1e-14);
 }
 
-void ExpectThrowNaming(const std::function<void()>& fn, const std::string& name) {
-  try {
-    fn();
-    ADD_FAILURE() << "no exception for " << name;
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
-  }
-}
-
 TEST(MpcFormulation, BadSettingsNameTheParameter) {
   auto with = [](auto change) {
     return [change] {

@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -16,6 +18,16 @@
 #include "test_util.hpp"
 
 namespace cmglab::test {
+
+// fn throws std::invalid_argument whose message contains `name`.
+inline void ExpectThrowNaming(const std::function<void()>& fn, const std::string& name) {
+  try {
+    fn();
+    ADD_FAILURE() << "no exception for " << name;
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(name), std::string::npos) << e.what();
+  }
+}
 
 inline bool HaveSolver(const std::string& name) {
   solvers::RegisterAll();
