@@ -337,6 +337,8 @@ INSTANTIATE_TEST_SUITE_P(
         BadToml{"missing_table", kHead, "key 'monte_carlo': missing"},
         BadToml{"start_bound", kHead + kMc + "[start]\nmax_condition_number = 0.5\n",
                 "must be 0 (accept every start) or >= 1"},
+        BadToml{"recurrence_not_bool", kHead + kMc + "[torque]\nrecurrence = 1\n",
+                "key 'torque.recurrence': must be true or false"},
         BadToml{"confidence", kHead + kMc + "[summary]\nconfidence = 1\n",
                 "key 'summary.confidence': must be (0, 1)"},
         BadToml{"unknown_case", "experiment = \"monte_carlo\"\ncases = [\"pinv\", \"foo\"]\n" + kMc,

@@ -69,6 +69,7 @@ Settings Read(const Config& cfg, bool quick) {
   const Interval ph = ReadRange(tq, "phase_deg", {-180, 180}, -1e6, 1e6);
   s.phase = {ph.lo * kDeg, ph.hi * kDeg};
   s.feasible_fraction = tq.Number("feasible_fraction", 0.8, Range::Closed(0, 1));
+  s.sim.torque_recurrence = tq.Bool("recurrence", false);
 
   const ConfigTable sum = root.Table("summary");
   s.condition_threshold = sum.Number("condition_threshold", 20.0, Range::Closed(1, 1e308));

@@ -151,11 +151,11 @@ HessianMode HessianModeFromString(std::string_view s) {
 }
 
 template <int N>
-void ComputeConditioning(IndexWorkspace<N>* ws, IndexResult<N>* out) {
+void ComputeConditioning(IndexWorkspace<N>* ws, IndexResult<N>* out, bool determinant_current) {
   // Eigenvalues only, closed form for the 3×3 A (fast enough for a per-step diagnostic; its
   // absolute error is O(ε‖A‖) like the iterative solver's). σ3 is 0 below the same resolution
   // floor as the indices use.
-  internal::ComputeDeterminantData(ws);
+  if (!determinant_current) internal::ComputeDeterminantData(ws);
   Eigen::SelfAdjointEigenSolver<Mat3> es;
   es.computeDirect(ws->kin.A, Eigen::EigenvaluesOnly);
   const double lam_tol = 16 * std::numeric_limits<double>::epsilon() * ws->kin.A.norm();
@@ -203,7 +203,7 @@ void EvaluateIndex(IndexId id, const IndexOptions& options, const ArrayModel<N>&
 }
 
 #define CMGLAB_INSTANTIATE(N)                                                        \
-  template void ComputeConditioning<N>(IndexWorkspace<N>*, IndexResult<N>*);         \
+  template void ComputeConditioning<N>(IndexWorkspace<N>*, IndexResult<N>*, bool);   \
   template void EvaluateIndexOnKinematics<N>(IndexId, const IndexOptions&, Order,    \
                                              IndexWorkspace<N>*, IndexResult<N>*);   \
   template void EvaluateIndex<N>(IndexId, const IndexOptions&, const ArrayModel<N>&, \

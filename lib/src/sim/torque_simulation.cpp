@@ -3,6 +3,8 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
 
 #include "cmglab/singularity/classify.hpp"
 
@@ -71,18 +73,17 @@ inline void Record(long k, double t, const VecN<N>& gamma, const SteerResult<N>&
     if (!(cond <= row.peak_condition_number)) row.peak_condition_number = cond;  // +inf kept
   }
 }
-}  // namespace
-
-template <int N>
-TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<N>& model,
-                                    const VecN<N>& gamma0,
-                                    const std::function<Vec3(double)>& torque,
-                                    const TorqueRunOptions& o) {
+// The loop of both overloads: command(k, t) gives u^c(t_k), `preview` is what a predicting law
+// may ask for (SteerWorkspace::command_preview).
+template <int N, class Command>
+TorqueRunResult RunLoop(const SteeringLaw<N>& law, const ArrayModel<N>& model,
+                        const VecN<N>& gamma0, const std::function<Vec3(double)>& preview,
+                        Command&& command, const TorqueRunOptions& o) {
   TorqueRunResult res;
   TorqueRunStats& s = res.stats;
   const long steps = std::lround(o.duration / o.dt);
   SteerWorkspace<N> ws;
-  ws.command_preview = torque;  // a law that predicts the command may ask for u(t') (mpc)
+  ws.command_preview = preview;  // a law that predicts the command may ask for u(t') (mpc)
   SteerResult<N> r;
   Kinematics<N> next;
   VecN<N> gamma = gamma0;
@@ -101,8 +102,13 @@ TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
     const double t = k * o.dt;
-    const Vec3 uc = torque(t);
-    law.Compute(model, gamma, uc, t, &ws, &r);
+    const Vec3 uc = command(k, t);
+    // The kinematics at γ_k are those computed at γ_{k+1} of the step before (`next`, for the
+    // torque error): the same function of the same angles, so the same bits, computed once.
+    if (k == 0)
+      law.Compute(model, gamma, uc, t, &ws, &r);
+    else
+      law.ComputeOnKinematics(uc, t, &ws, &r);
     const VecN<N> gamma_next = gamma + o.dt * r.rates;
     ComputeKinematics(model, gamma_next, &next);
     const double err = (next.F * r.rates - uc).norm();
@@ -130,6 +136,7 @@ TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<
     if (o.record) Record(k, t, gamma, r, uc, err, cond, o.sample_stride, &res);
     encounters.Step(model, gamma, cond, o.encounter_condition, &s);
     gamma = gamma_next;
+    ws.index.kin = next;
   }
   encounters.Close(model, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -142,6 +149,44 @@ TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<
   return res;
 }
 
+}  // namespace
+
+template <int N>
+TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<N>& model,
+                                    const VecN<N>& gamma0,
+                                    const std::function<Vec3(double)>& torque,
+                                    const TorqueRunOptions& o) {
+  return RunLoop<N>(
+      law, model, gamma0, torque, [&](long, double t) { return torque(t); }, o);
+}
+
+template <int N>
+TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<N>& model,
+                                    const VecN<N>& gamma0, const TorqueProfile& torque,
+                                    const TorqueRunOptions& o) {
+  if (torque.channels() != 3)
+    throw std::invalid_argument("torque generation: the command has " +
+                                std::to_string(torque.channels()) + " channels, expected 3");
+  const std::function<Vec3(double)> preview = [&torque](double t) { return torque(t); };
+  if (!o.torque_recurrence) return RunTorqueGeneration<N>(law, model, gamma0, preview, o);
+  TorqueProfile::Sequence sequence(torque, o.dt);
+  return RunLoop<N>(
+      law, model, gamma0, preview,
+      [&](long k, double) {
+        Vec3 u;
+        sequence.Evaluate(k, u.data());
+        return u;
+      },
+      o);
+}
+
+template TorqueRunResult RunTorqueGeneration<4>(const SteeringLaw<4>&, const ArrayModel<4>&,
+                                                const VecN<4>&, const TorqueProfile&,
+                                                const TorqueRunOptions&);
+template TorqueRunResult RunTorqueGeneration<kDynamic>(const SteeringLaw<kDynamic>&,
+                                                       const ArrayModel<kDynamic>&,
+                                                       const VecN<kDynamic>&, const TorqueProfile&,
+                                                       const TorqueRunOptions&);
 template TorqueRunResult RunTorqueGeneration<4>(const SteeringLaw<4>&, const ArrayModel<4>&,
                                                 const VecN<4>&, const std::function<Vec3(double)>&,
                                                 const TorqueRunOptions&);

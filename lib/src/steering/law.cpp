@@ -115,7 +115,9 @@ void SteeringLaw<N>::ComputeOnKinematics(const Vec3& u, double t, SteerWorkspace
                                  &ir);
     out->index_value = ir.value;
   }
-  ComputeConditioning<N>(&ws->index, &ir);
+  // Without have_index the index was just evaluated on ws->index.kin here, so its determinant
+  // data are current; a law that evaluated it may have used the workspace since.
+  ComputeConditioning<N>(&ws->index, &ir, !have_index);
   out->condition_number = ir.condition_number;
   out->diagnostics.singular = ir.singular_values[2] == 0.0;
 }

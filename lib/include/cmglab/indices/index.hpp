@@ -82,22 +82,22 @@ struct IndexResult {
 template <int N>
 struct IndexWorkspace {
   // ---- Inputs, always filled ----
-  Kinematics<N> kin;  // H, F, A at γ
-  Mat3 adj;           // Â = adj A (cofactors)
-  double det = 0;     // det A
+  Kinematics<N> kin;   // H, F, A at γ
+  Mat3 adj;            // Â = adj A (cofactors)
+  double det = 0;      // det A
   double det_tol = 0;  // 16ε‖A‖_F³: det A at or below this is a singularity (below resolution)
   double det_floored = 0;  // max(det A, det_tol): a finite divisor for 1/det A
   // ---- Inputs for IndexFamily::kSingularValue only ----
-  Vec3 lambda;             // eigenvalues λ_k of A, descending (group means at repeated values)
-  Vec3 sigma;              // σ_k = √λ_k, 0 below the resolution floor
-  Vec3 sigma_floored;      // max(σ_k, √(16ε‖A‖_F)): finite divisors for 1/σ_k
+  Vec3 lambda;         // eigenvalues λ_k of A, descending (group means at repeated values)
+  Vec3 sigma;          // σ_k = √λ_k, 0 below the resolution floor
+  Vec3 sigma_floored;  // max(σ_k, √(16ε‖A‖_F)): finite divisors for 1/σ_k
   bool sigma_singular = false;  // σ3 == 0
-  Mat3 X;                  // eigenvectors x_k of A (columns; filled when derivatives are asked)
-  Mat3N<N> dsigma;         // row k: ∂σ_k/∂γ (rows 0 and 2)
-  MatN<N> d2sigma[3];      // ∂²σ_k/∂γ² (k = 0 and 2 with Order::kHessian; σ2 is not needed)
+  Mat3 X;              // eigenvectors x_k of A (columns; filled when derivatives are asked)
+  Mat3N<N> dsigma;     // row k: ∂σ_k/∂γ (rows 0 and 2)
+  MatN<N> d2sigma[3];  // ∂²σ_k/∂γ² (k = 0 and 2 with Order::kHessian; σ2 is not needed)
   // ---- Scratch of the singular-value derivatives (intermediates.cpp) ----
-  Mat3N<N> XtF, XtH;    // Xᵀ F and Xᵀ H: row k holds x_kᵀ f_i and x_kᵀ h_i
-  VecN<N> coupling;     // entry i: −(x_lᵀ h_i x_mᵀ f_i + x_lᵀ f_i x_mᵀ h_i) = x_lᵀ A,i x_m / 2
+  Mat3N<N> XtF, XtH;  // Xᵀ F and Xᵀ H: row k holds x_kᵀ f_i and x_kᵀ h_i
+  VecN<N> coupling;  // entry i: −(x_lᵀ h_i x_mᵀ f_i + x_lᵀ f_i x_mᵀ h_i) = x_lᵀ A,i x_m / 2
   // ---- Scratch of the determinant and Gram indices (v3, v5, v7) ----
   Mat3N<N> adjF, adjH;             // Â F and Â H
   MatN<N> FtAdjF, HtAdjH, FtAdjH;  // Fᵀ Â F, Hᵀ Â H, Fᵀ Â H
@@ -133,7 +133,7 @@ struct IndexDefinition {
   IndexFamily family = IndexFamily::kDeterminant;  // kSingularValue fills the σ inputs first
   bool infinite = false;
   bool modes_differ = false;
-  IndexEvalFn<4> eval4 = nullptr;               // the fixed-size (N = 4) instantiation
+  IndexEvalFn<4> eval4 = nullptr;                // the fixed-size (N = 4) instantiation
   IndexEvalFn<kDynamic> eval_dynamic = nullptr;  // the general one
 };
 
@@ -160,7 +160,10 @@ void EvaluateIndexOnKinematics(IndexId id, const IndexOptions& options, Order or
                                IndexWorkspace<N>* ws, IndexResult<N>* out);
 
 // Singular values and det of the current ws->kin (no derivatives); fills out's σ, det, κ.
+// determinant_current: ws->adj, det, det_tol already belong to ws->kin (an index was just
+// evaluated on it), so they are not computed again (the same bits either way).
 template <int N>
-void ComputeConditioning(IndexWorkspace<N>* ws, IndexResult<N>* out);
+void ComputeConditioning(IndexWorkspace<N>* ws, IndexResult<N>* out,
+                         bool determinant_current = false);
 
 }  // namespace cmglab

@@ -28,6 +28,12 @@ struct TorqueRunOptions {
   // error is excessive above error_threshold; its condition number favourable below
   // favourable_condition; an excessive step above ill_conditioned is counted apart.
   double error_threshold = 0.1, favourable_condition = 10, ill_conditioned = 20;
+  // With a TorqueProfile command: u^c(t_k) by TorqueProfile::Sequence (each sinusoid advanced by
+  // the angle-addition recurrence, re-anchored with libm every 64 steps; within its drift bound of
+  // the profile's Evaluate, about 1e-13 over 2·10⁴ steps) instead of a libm sin per term and step.
+  // Off by default: the command is evaluated at every step (Monte Carlo turns it on,
+  // docs/performance.md#torque-recurrence).
+  bool torque_recurrence = false;
 };
 
 // One row of the series: the state at step k = i * sample_stride, and the peaks over the steps
@@ -83,6 +89,12 @@ template <int N>
 TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<N>& model,
                                     const VecN<N>& gamma0,
                                     const std::function<Vec3(double)>& torque,
+                                    const TorqueRunOptions& options);
+// The same for a three-channel profile (std::invalid_argument otherwise), evaluated as
+// options.torque_recurrence says; without it, the same bits as the overload above.
+template <int N>
+TorqueRunResult RunTorqueGeneration(const SteeringLaw<N>& law, const ArrayModel<N>& model,
+                                    const VecN<N>& gamma0, const TorqueProfile& torque,
                                     const TorqueRunOptions& options);
 
 }  // namespace cmglab
