@@ -1,11 +1,13 @@
 // Per-step time of every steering law on the 4-CMG pyramid (fixed-size path), side by side,
-// and the whole default torque-generation experiment (compute only: no CSV, no plots).
+// the whole default torque-generation experiment (compute only: no CSV, no plots), and one
+// Monte Carlo run per law of experiments/monte_carlo.toml (BM_MonteCarloRun: steps per second).
 //   build/benchmarks/steering_benchmark
 //       --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 #include <benchmark/benchmark.h>
 
 #include <random>
 
+#include "cmglab/sim/monte_carlo_draws.hpp"
 #include "cmglab/sim/torque_simulation.hpp"
 #include "cmglab/steering/law.hpp"
 
@@ -107,12 +109,54 @@ void BM_TorqueGenerationExperiment(benchmark::State& state) {
   for (auto _ : state) {
     for (const auto& o : cases) {
       auto law = MakeSteeringLaw<4>(o);
-      auto r = RunTorqueGeneration<4>(*law, model, Eigen::Vector4d::Zero(), TorqueProfile::Paper(), ro);
+      auto r =
+          RunTorqueGeneration<4>(*law, model, Eigen::Vector4d::Zero(), TorqueProfile::Paper(), ro);
       benchmark::DoNotOptimize(r.stats.max_torque_error);
     }
   }
 }
 BENCHMARK(BM_TorqueGenerationExperiment)->Unit(benchmark::kMillisecond)->Iterations(1);
+
+// One Monte Carlo run per iteration, drawn as experiments/monte_carlo.toml draws them (two
+// sinusoids per axis, a start of condition number at most 10, the feasibility filter; run 0 of
+// seed 20141201), 2 s at dt = 0.001 without recording; items = simulated steps, so items_per_second
+// is one core's Monte Carlo throughput for this law. Arg: 1 = [torque] recurrence (the committed
+// file), 0 = a libm sin per term and step.
+void BM_MonteCarloRun(benchmark::State& state, LawOptions o) {
+  const Array array = MakePyramid(4, kDefaultSkew);
+  const ArrayModel<kDynamic> draw_model(array);
+  MonteCarloDrawOptions d;
+  d.max_start_condition = 10;
+  d.amplitude = {0.2, 0.6};
+  d.frequency = {1.0, 3.0};
+  d.duration = 2.0;
+  const mc::EnvelopeTable table(array);
+  const MonteCarloDraw draw = DrawMonteCarloRun(d, 20141201, draw_model, &table, 0);
+  const ArrayModel<4> model(array);
+  const Eigen::Vector4d gamma0 = draw.start.gamma0;
+  TorqueRunOptions ro;
+  ro.duration = 2.0;
+  ro.record = false;
+  ro.torque_recurrence = state.range(0) != 0;
+  const auto law = MakeSteeringLaw<4>(o);
+  for (auto _ : state) {
+    auto r = RunTorqueGeneration<4>(*law, model, gamma0, draw.torque, ro);
+    benchmark::DoNotOptimize(r.stats.max_torque_error);
+  }
+  state.SetItemsProcessed(state.iterations() * 2000);
+}
+#define MONTE_CARLO_BENCHMARK(name, law) \
+  BENCHMARK_CAPTURE(BM_MonteCarloRun, name, law)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)
+MONTE_CARLO_BENCHMARK(pinv, Law("pinv"));
+MONTE_CARLO_BENCHMARK(lee_V1, Law("lee", IndexId::kV1));
+MONTE_CARLO_BENCHMARK(lee_V2, Law("lee", IndexId::kV2));
+MONTE_CARLO_BENCHMARK(lee_V3, Law("lee", IndexId::kV3));
+MONTE_CARLO_BENCHMARK(lee_V2_th0_1, Law("lee", IndexId::kV2, HessianMode::kPaper, 0.1));
+MONTE_CARLO_BENCHMARK(lee_V3_th0_1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1));
+MONTE_CARLO_BENCHMARK(lee_V5, Law("lee", IndexId::kV5));
+MONTE_CARLO_BENCHMARK(sr, Law("sr"));
+MONTE_CARLO_BENCHMARK(sda, Law("sda"));
+MONTE_CARLO_BENCHMARK(lg, Law("lg"));
 
 }  // namespace
 
