@@ -67,6 +67,13 @@ Setter Number(double* x) {
   return [x](const py::handle& v) { *x = py::cast<double>(v); };
 }
 
+Setter Flag(bool* x) {
+  return [x](const py::handle& v) {
+    if (!py::isinstance<py::bool_>(v)) throw py::cast_error("expected True or False");
+    *x = v.cast<bool>();
+  };
+}
+
 // A mode from its string, the parser's message prefixed with the key.
 template <class T, class F>
 Setter Mode(T* x, const char* key, F from_string) {
@@ -131,7 +138,8 @@ GimbalKinematicsPlant KinematicsPlant(const PlantArgs& a) {
                {{"error_threshold", Number(&r.error_threshold)},
                 {"favourable_condition", Number(&r.favourable_condition)},
                 {"ill_conditioned", Number(&r.ill_conditioned)},
-                {"encounter_condition", Number(&r.encounter_condition)}});
+                {"encounter_condition", Number(&r.encounter_condition)},
+                {"torque_recurrence", Flag(&r.torque_recurrence)}});
   return k;
 }
 
@@ -333,7 +341,8 @@ Plant keywords: omega0 (rad/s, (3,): rate_loop, default (0.01, 0.05, -0.01); att
 inertia_model ('paper' | 'consistent', rate_loop), q0, q_target ((x, y, z, w), attitude) or axis
 and angle_deg (the target as a rotation from identity); default target (0.4, 0, 0, sqrt 0.84), a
 47.16 deg roll (Wie, Bailey, Heiberg, JGCD 2001). plant_options: a dict of further settings;
-gimbal_kinematics: error_threshold, favourable_condition, ill_conditioned, encounter_condition;
+gimbal_kinematics: error_threshold, favourable_condition, ill_conditioned, encounter_condition,
+torque_recurrence (True: the command's sines by recurrence, as the Monte Carlo experiment);
 rate_loop: K_P, tau_i, tau_i_iterations, gamma_ddot, start_window, J_T, I_cf, I_ch, I_cg, I_wh,
 Omega; attitude: J, h0, I_cg, I_ch, I_cf, servo, servo_time_constant, rate_limit_mode,
 accel_limit, settle_deg, omega_n, zeta, integral_time, slew_rate_limit, cancel_gyroscopic.

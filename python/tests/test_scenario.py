@@ -40,6 +40,23 @@ def test_gimbal_kinematics_on_six_cmgs_with_gamma0_and_command():
     assert np.array_equal(run.series["t"], ref.series["t"])
 
 
+def test_gimbal_kinematics_torque_recurrence():
+    # The command's sines by TorqueProfile::Sequence: within ~1e-13 of libm per step, so a smooth
+    # run (sr) ends within 1e-9 of the libm run, but not on the same bits.
+    command = cmglab.SinusoidTorque(amplitude=[0.5, 0.3, 0.4])
+    a = cmglab.run_scenario("gimbal_kinematics", law="sr", command=command, duration=2)
+    b = cmglab.run_scenario("gimbal_kinematics", law="sr", command=command, duration=2,
+                            plant_options={"torque_recurrence": True})
+    assert np.allclose(a.summary["final_gamma"], b.summary["final_gamma"], rtol=0, atol=1e-9)
+    assert not np.array_equal(a.summary["final_gamma"], b.summary["final_gamma"])
+    off = cmglab.run_scenario("gimbal_kinematics", law="sr", command=command, duration=2,
+                              plant_options={"torque_recurrence": False})
+    assert np.array_equal(a.summary["final_gamma"], off.summary["final_gamma"])
+    with pytest.raises(ValueError) as e:
+        cmglab.run_scenario("gimbal_kinematics", plant_options={"torque_recurrence": 1})
+    assert "plant_options['torque_recurrence']: wrong type" in str(e.value)
+
+
 def test_rate_loop_equals_simulate_spacecraft():
     run = cmglab.run_scenario("rate_loop", law="pinv", duration=20)
     ref = cmglab.simulate_spacecraft(cmglab.SteeringLaw("pinv"), np.zeros(4), duration=20)
