@@ -85,7 +85,6 @@ TorqueRunResult RunLoop(const SteeringLaw<N>& law, const ArrayModel<N>& model,
   SteerWorkspace<N> ws;
   ws.command_preview = preview;  // a law that predicts the command may ask for u(t') (mpc)
   SteerResult<N> r;
-  Kinematics<N> next;
   VecN<N> gamma = gamma0;
   double sum_sq = 0, sum_cond = 0;
   long finite_cond = 0;
@@ -103,15 +102,15 @@ TorqueRunResult RunLoop(const SteeringLaw<N>& law, const ArrayModel<N>& model,
   for (long k = 0; k < steps; ++k) {
     const double t = k * o.dt;
     const Vec3 uc = command(k, t);
-    // The kinematics at γ_k are those computed at γ_{k+1} of the step before (`next`, for the
-    // torque error): the same function of the same angles, so the same bits, computed once.
+    // The kinematics at γ_k are those computed at γ_{k+1} in the step before (for its torque
+    // error): the same function of the same angles, so the same bits, computed once.
     if (k == 0)
       law.Compute(model, gamma, uc, t, &ws, &r);
     else
       law.ComputeOnKinematics(uc, t, &ws, &r);
     const VecN<N> gamma_next = gamma + o.dt * r.rates;
-    ComputeKinematics(model, gamma_next, &next);
-    const double err = (next.F * r.rates - uc).norm();
+    ComputeKinematics(model, gamma_next, &ws.index.kin);  // at γ_{k+1}: the next step's too
+    const double err = (ws.index.kin.F * r.rates - uc).norm();
     const double cond = r.condition_number;
     sum_sq += err * err;
     s.max_torque_error = std::max(s.max_torque_error, err);
@@ -136,7 +135,6 @@ TorqueRunResult RunLoop(const SteeringLaw<N>& law, const ArrayModel<N>& model,
     if (o.record) Record(k, t, gamma, r, uc, err, cond, o.sample_stride, &res);
     encounters.Step(model, gamma, cond, o.encounter_condition, &s);
     gamma = gamma_next;
-    ws.index.kin = next;
   }
   encounters.Close(model, &s);
   s.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -54,13 +54,13 @@ bool SolveSymmetric3(const Mat3& A, const Vec3& b, Vec3* x) {
     if (d.minCoeff() >= 1e-14 * d.maxCoeff()) {
       *x = b;
       chol.SolveInPlace(x);
-      return x->allFinite();
+      return AllFinite(*x);
     }
   }
   Eigen::LDLT<Mat3> ldlt(A);
   if (ldlt.info() != Eigen::Success || !(ldlt.rcond() >= 1e-14)) return false;
   *x = ldlt.solve(b);
-  return x->allFinite();
+  return AllFinite(*x);
 }
 }  // namespace internal
 
@@ -85,7 +85,7 @@ bool ApplyRateLimit(double limit, VecN<N>* rates) {
 template <int N>
 void SteeringLaw<N>::Compute(const ArrayModel<N>& model, const VecN<N>& gamma, const Vec3& u,
                              double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const {
-  if (!gamma.allFinite()) throw std::invalid_argument("gimbal angles must be finite");
+  if (!internal::AllFinite(gamma)) throw std::invalid_argument("gimbal angles must be finite");
   ComputeKinematics(model, gamma, &ws->index.kin);
   ComputeOnKinematics(u, t, ws, out);
 }
@@ -93,13 +93,14 @@ void SteeringLaw<N>::Compute(const ArrayModel<N>& model, const VecN<N>& gamma, c
 template <int N>
 void SteeringLaw<N>::ComputeOnKinematics(const Vec3& u, double t, SteerWorkspace<N>* ws,
                                          SteerResult<N>* out) const {
-  if (!u.allFinite()) throw std::invalid_argument("commanded torque must be finite");
+  if (!internal::AllFinite(u)) throw std::invalid_argument("commanded torque must be finite");
   if (!std::isfinite(t)) throw std::invalid_argument("time must be finite");
-  if (!ws->index.kin.F.allFinite()) throw std::invalid_argument("gimbal angles must be finite");
+  if (!internal::AllFinite(ws->index.kin.F))
+    throw std::invalid_argument("gimbal angles must be finite");
   out->diagnostics = SteerDiagnostics{};
   IndexResult<N>& ir = ws->index_result;
   const bool have_index = Rates(u, t, ws, out);
-  if (!out->rates.allFinite()) {
+  if (!internal::AllFinite(out->rates)) {
     out->rates = PseudoInverseRates<N>(ws->index.kin.F, u);
     out->diagnostics.fallback = true;
   }

@@ -18,6 +18,14 @@ namespace cmglab::internal {
   template std::unique_ptr<SteeringLaw<4>> fn<4>(const LawOptions&); \
   template std::unique_ptr<SteeringLaw<kDynamic>> fn<kDynamic>(const LawOptions&);
 
+// Whether every entry of m is finite, as m.allFinite(), in one vectorised pass: x·0 is ±0 for a
+// finite x and NaN for ±∞ or NaN, and a NaN carries through the sum. allFinite tests entry by
+// entry (four instructions each, 64 for a 4×4 B); this is the same answer in a quarter of them.
+template <class Derived>
+inline bool AllFinite(const Eigen::MatrixBase<Derived>& m) {
+  return (m.derived().array() * 0.0).sum() == 0.0;
+}
+
 // A built-in law is a rule, Rule::Rates<N>(options, u, t, ws, out): the law proper of
 // SteeringLaw::Rates (same contract), with the law's options passed in. RuleLaw makes it a
 // SteeringLaw; CMGLAB_DEFINE_LAW(fn, Rule) defines and instantiates the factory fn<N>. Rules
@@ -67,7 +75,7 @@ inline bool SolveSymmetric3Inline(const Mat3& A, const Vec3& b, Vec3* x) {
     if (d.minCoeff() >= 1e-14 * d.maxCoeff()) {
       *x = b;
       chol.SolveInPlace(x);
-      return x->allFinite();
+      return AllFinite(*x);
     }
   }
   return SolveSymmetric3(A, b, x);

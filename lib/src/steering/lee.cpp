@@ -37,7 +37,7 @@ struct LeeRule {
       ws->B.noalias() = o.c * ir.hessian;  // W = I: the same sums as I + cB̂, one pass
       ws->B.diagonal().array() += 1.0;
     }
-    if (!ws->B.allFinite() || !ir.gradient.allFinite()) {
+    if (!AllFinite(ws->B) || !AllFinite(ir.gradient)) {
       out->rates.setConstant(n, std::numeric_limits<double>::quiet_NaN());  // → fallback
       return true;
     }
