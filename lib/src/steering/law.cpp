@@ -117,8 +117,8 @@ void SteeringLaw<N>::ComputeOnKinematics(const Vec3& u, double t, SteerWorkspace
     out->index_value = ir.value;
   }
   // Without have_index the index was just evaluated on ws->index.kin here, so its determinant
-  // data are current; a law that evaluated it may have used the workspace since.
-  ComputeConditioning<N>(&ws->index, &ir, !have_index);
+  // data are current; so they are when a law that evaluated it says it left them alone.
+  ComputeConditioning<N>(&ws->index, &ir, !have_index || index_workspace_current_);
   out->condition_number = ir.condition_number;
   out->diagnostics.singular = ir.singular_values[2] == 0.0;
 }

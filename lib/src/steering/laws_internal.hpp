@@ -2,6 +2,7 @@
 #pragma once
 
 #include <Eigen/Cholesky>
+#include <utility>
 
 #include "cmglab/small_cholesky.hpp"
 #include "cmglab/steering/law.hpp"
@@ -31,10 +32,14 @@ inline bool AllFinite(const Eigen::MatrixBase<Derived>& m) {
 // SteeringLaw; CMGLAB_DEFINE_LAW(fn, Rule) defines and instantiates the factory fn<N>. Rules
 // declare Rates [[gnu::always_inline]], so that the virtual call runs the rule with no extra call
 // (the steering hot path: same instructions per step as one class per law).
+// A rule reads ws->index.kin and evaluates indices only on ws->index at those kinematics, so the
+// determinant data there are current after any index evaluation it made (index_workspace_current_).
 template <int N, class Rule>
 class RuleLaw final : public SteeringLaw<N> {
  public:
-  using SteeringLaw<N>::SteeringLaw;
+  explicit RuleLaw(LawOptions options) : SteeringLaw<N>(std::move(options)) {
+    this->index_workspace_current_ = true;
+  }
 
  protected:
   bool Rates(const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const override {

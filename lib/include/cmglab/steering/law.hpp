@@ -174,6 +174,10 @@ class SteeringLaw {
   virtual bool Rates(const Vec3& u, double t, SteerWorkspace<N>* ws, SteerResult<N>* out) const = 0;
 
   LawOptions options_;
+  // Set by a law whose Rates, when it returns true, evaluated its index on ws->index at the current
+  // kinematics and left ws->index alone after that (the built-in rules, lib/src/steering/
+  // laws_internal.hpp): the conditioning then reuses that evaluation's determinant data.
+  bool index_workspace_current_ = false;
 };
 
 // ---- The registries ----------------------------------------------------------------------
