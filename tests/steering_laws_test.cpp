@@ -4,10 +4,15 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <cmath>
+#include <functional>
+#include <limits>
 #include <random>
+#include <string>
 
 #include "cmglab/steering/law.hpp"
 #include "law_check_suite.hpp"
+#include "lib/src/steering/laws_internal.hpp"  // internal::AllFinite
 #include "test_util.hpp"
 
 namespace cmglab::test {
@@ -377,6 +382,81 @@ TEST(Registry, RejectsUnknownNamesAndBadOptions) {
   Eigen::VectorXd g = Eigen::VectorXd::Zero(4);
   g[2] = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(law->Compute(m, g, Eigen::Vector3d(1, 0, 0), 0, &ws, &r), std::invalid_argument);
+}
+
+// internal::AllFinite (the laws' one-pass test) gives Eigen's allFinite answer with any special
+// value at any entry: NaN, ±∞, ±0, subnormals and ±DBL_MAX among ordinary numbers.
+TEST(AllFinite, IsAllFiniteForEverySpecialValueAtEveryEntry) {
+  constexpr double kMax = std::numeric_limits<double>::max();
+  const double specials[] = {std::numeric_limits<double>::quiet_NaN(),
+                             std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(),
+                             0.0,
+                             -0.0,
+                             std::numeric_limits<double>::denorm_min(),
+                             -kMax,
+                             kMax};
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(-1e3, 1e3);
+  for (const double x : specials) {
+    for (int i = 0; i < 16; ++i) {
+      Eigen::Matrix4d B = Eigen::Matrix4d::NullaryExpr([&] { return u(rng); });
+      B(i / 4, i % 4) = x;
+      EXPECT_EQ(internal::AllFinite(B), B.allFinite())
+          << "B(" << i / 4 << ", " << i % 4 << ") = " << x;
+      B.setConstant(kMax);  // every entry huge: x·0 is still 0
+      B(i / 4, i % 4) = x;
+      EXPECT_EQ(internal::AllFinite(B), B.allFinite()) << "huge B, entry " << i << " = " << x;
+    }
+    Eigen::Vector3d v(1, 2, 3);
+    v[1] = x;
+    EXPECT_EQ(internal::AllFinite(v), v.allFinite()) << x;
+  }
+}
+
+// The 4-CMG path names a non-finite angle, torque or time, whichever entry it is in, and takes any
+// finite one, however large.
+TEST(SteeringLawInputs, NonFiniteInputsAreRejectedOnTheFixedSizePath) {
+  const ArrayModel<4> m(MakePyramid(4, kPaperSkew));
+  const double bad[] = {std::numeric_limits<double>::quiet_NaN(),
+                        std::numeric_limits<double>::infinity(),
+                        -std::numeric_limits<double>::infinity()};
+  for (const char* name : {"pinv", "lee"}) {
+    LawOptions o;
+    o.law = name;
+    const auto law = MakeSteeringLaw<4>(o);
+    SteerWorkspace<4> ws;
+    SteerResult<4> r;
+    const Eigen::Vector4d g0(0.1, -0.4, 1.2, 2.0);
+    const Eigen::Vector3d u0(0.3, -0.2, 0.5);
+    auto expect = [&](const std::function<void()>& f, const std::string& what) {
+      try {
+        f();
+        ADD_FAILURE() << name << ": no error, expected '" << what << "'";
+      } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << name << ": " << e.what();
+      }
+    };
+    for (const double x : bad) {
+      for (int i = 0; i < 4; ++i) {
+        Eigen::Vector4d g = g0;
+        g[i] = x;
+        expect([&] { law->Compute(m, g, u0, 0, &ws, &r); }, "gimbal angles must be finite");
+      }
+      for (int i = 0; i < 3; ++i) {
+        Eigen::Vector3d u = u0;
+        u[i] = x;
+        expect([&] { law->Compute(m, g0, u, 0, &ws, &r); }, "commanded torque must be finite");
+      }
+      expect([&] { law->Compute(m, g0, u0, x, &ws, &r); }, "time must be finite");
+      ComputeKinematics(m, g0, &ws.index.kin);
+      ws.index.kin.F(2, 3) = x;
+      expect([&] { law->ComputeOnKinematics(u0, 0, &ws, &r); }, "gimbal angles must be finite");
+    }
+    // Finite but huge: accepted, and the rates stay finite (or the law falls back).
+    law->Compute(m, g0, Eigen::Vector3d(1e300, -1e300, 1e300), 0, &ws, &r);
+    EXPECT_TRUE(r.rates.allFinite()) << name;
+  }
 }
 
 }  // namespace
