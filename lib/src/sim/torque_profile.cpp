@@ -152,20 +152,28 @@ double TorqueProfile::TableIntegral(int k, double t) const {
   return sum;
 }
 
+template <class Term>
+double TorqueProfile::ChannelValue(int channel, double t, Term&& term) const {
+  bool started = has_constant_[channel] != 0;
+  double v = started ? constant_[channel] : 0.0;
+  for (size_t m = 0; m < terms_[channel].size(); ++m) {
+    const double x = term(m);
+    v = started ? v + x : x;
+    started = true;
+  }
+  if (has_table()) {
+    const double x = TableValue(channel, t);
+    v = started ? v + x : x;
+  }
+  return v;
+}
+
 void TorqueProfile::Evaluate(double t, double* out) const {
   for (int k = 0; k < channels(); ++k) {
-    bool started = has_constant_[k] != 0;
-    double v = started ? constant_[k] : 0.0;
-    for (const Sinusoid& s : terms_[k]) {
-      const double x = s.amplitude * std::sin(s.frequency * t + s.phase);
-      v = started ? v + x : x;
-      started = true;
-    }
-    if (has_table()) {
-      const double x = TableValue(k, t);
-      v = started ? v + x : x;
-    }
-    out[k] = v;
+    out[k] = ChannelValue(k, t, [&](size_t m) {
+      const Sinusoid& s = terms_[k][m];
+      return s.amplitude * std::sin(s.frequency * t + s.phase);
+    });
   }
 }
 
@@ -206,20 +214,11 @@ void TorqueProfile::Sequence::Evaluate(long k, double* out) {
   }
   last_ = k;
   const double t = k * dt_;
-  size_t j = 0;
+  size_t j = 0;  // the first term of channel c
   for (int c = 0; c < profile_.channels(); ++c) {
-    bool started = profile_.has_constant_[c] != 0;
-    double v = started ? profile_.constant_[c] : 0.0;
-    for (size_t m = 0; m < profile_.terms_[c].size(); ++m, ++j) {
-      const double x = terms_[j].amplitude * terms_[j].sin;
-      v = started ? v + x : x;
-      started = true;
-    }
-    if (profile_.has_table()) {
-      const double x = profile_.TableValue(c, t);
-      v = started ? v + x : x;
-    }
-    out[c] = v;
+    out[c] = profile_.ChannelValue(
+        c, t, [&](size_t m) { return terms_[j + m].amplitude * terms_[j + m].sin; });
+    j += profile_.terms_[c].size();
   }
 }
 

@@ -111,6 +111,10 @@ class TorqueProfile {
  private:
   void CheckChannel(int channel) const;
   double TableValue(int channel, double t) const;
+  // p_k(t) in the evaluation order above, term(m) giving a_km sin(ω_km t + φ_km) (Evaluate and
+  // Sequence::Evaluate differ only in how they get the sine).
+  template <class Term>
+  double ChannelValue(int channel, double t, Term&& term) const;
   double TableSlope(int channel, double t) const;
   double TableIntegral(int channel, double t) const;
 
