@@ -22,6 +22,9 @@
 //
 //   cmglab::SymmetricEigen3 es;
 //   es.Compute(A);          // es.values() descending, es.vectors().col(k) its eigenvector
+//
+// SymmetricEigenvalues3(A) gives the eigenvalues alone, without a libm call (the per-step
+// conditioning of every simulation; see its comment).
 #pragma once
 
 #include <Eigen/Core>
@@ -40,30 +43,84 @@ class SymmetricEigen3 {
   // Decomposes A (both triangles are read; A must be symmetric). Returns true on the closed-form
   // path, false if it fell back to Eigen's iterative solver (the result is valid either way).
   bool Compute(const Mat3& A) {
+    Shifted c;
+    switch (Shift(A, &c)) {
+      case kNonFinite:
+        return Fallback(A);
+      case kIsotropic:
+        values_.setConstant(c.q);
+        vectors_.setIdentity();
+        return true;
+      case kGeneral:
+        break;
+    }
+    // The root farthest from the others: the largest if det C ≥ 0, else the smallest
+    // (β3(r) = −β1(−r)).
+    const double r = std::min(std::abs(c.half_det), 1.0);
+    const double beta = std::copysign(2 * std::cos(std::acos(r) / 3), c.half_det);
+    Complement w;
+    if (!Restrict(c, beta, &w)) return Fallback(A);
+    const double t = JacobiTangent(w);
+    const double cs = 1 / std::sqrt(1 + t * t), sn = t * cs;
+    // Eigenpairs (a − t b, c u − s v) and (d + t b, s u + c v).
+    double val[3] = {beta, w.a - t * w.b, w.d + t * w.b};
+    Vec3 vec[3] = {w.x, cs * w.u - sn * w.v, sn * w.u + cs * w.v};
+    // Descending order (three compare-exchanges).
+    auto order = [&](int i, int j) {
+      if (val[i] < val[j]) std::swap(val[i], val[j]), std::swap(vec[i], vec[j]);
+    };
+    order(0, 1), order(1, 2), order(0, 1);
+    for (int k = 0; k < 3; ++k) {
+      values_[k] = c.q + c.p * val[k];
+      vectors_.col(k) = vec[k];
+    }
+    return true;
+  }
+
+  // Eigenvalues, descending, and the matching orthonormal eigenvectors (columns).
+  const Vec3& values() const { return values_; }
+  const Mat3& vectors() const { return vectors_; }
+
+ private:
+  friend Eigen::Vector3d SymmetricEigenvalues3(const Eigen::Matrix3d& A);
+
+  // C = (A − qI)/p, q = tr A/3, p² = tr (A − qI)²/6 (tr C = 0, tr C² = 6, eigenvalues in
+  // [−2, 2]), and det C / 2.
+  struct Shifted {
+    double q, p, c00, c11, c22, c01, c02, c12, half_det;
+  };
+  enum Kind { kGeneral, kIsotropic, kNonFinite };
+  static Kind Shift(const Mat3& A, Shifted* c) {
     const double q = (A(0, 0) + A(1, 1) + A(2, 2)) / 3;
     const double b00 = A(0, 0) - q, b11 = A(1, 1) - q, b22 = A(2, 2) - q;
     const double b01 = A(0, 1), b02 = A(0, 2), b12 = A(1, 2);
     const double p2 =
         (b00 * b00 + b11 * b11 + b22 * b22 + 2 * (b01 * b01 + b02 * b02 + b12 * b12)) / 6;
+    c->q = q;
     if (!(p2 >= std::numeric_limits<double>::min())) {
       // A = qI to below the smallest normal number (or not finite): every basis is an eigenbasis.
-      if (!std::isfinite(p2) || !std::isfinite(q)) return Fallback(A);
-      values_.setConstant(q);
-      vectors_.setIdentity();
-      return true;
+      return std::isfinite(p2) && std::isfinite(q) ? kIsotropic : kNonFinite;
     }
     const double p = std::sqrt(p2), ip = 1 / p;
-    // C = (A − qI)/p: tr C = 0, tr C² = 6, eigenvalues in [−2, 2].
-    const double c00 = b00 * ip, c11 = b11 * ip, c22 = b22 * ip;
-    const double c01 = b01 * ip, c02 = b02 * ip, c12 = b12 * ip;
-    const double half_det = 0.5 * (c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02) +
-                                   c02 * (c01 * c12 - c11 * c02));
-    // The root farthest from the others: the largest if det C ≥ 0, else the smallest
-    // (β3(r) = −β1(−r)).
-    const double r = std::min(std::abs(half_det), 1.0);
-    const double beta = std::copysign(2 * std::cos(std::acos(r) / 3), half_det);
+    c->p = p;
+    c->c00 = b00 * ip, c->c11 = b11 * ip, c->c22 = b22 * ip;
+    c->c01 = b01 * ip, c->c02 = b02 * ip, c->c12 = b12 * ip;
+    c->half_det = 0.5 * (c->c00 * (c->c11 * c->c22 - c->c12 * c->c12) -
+                         c->c01 * (c->c01 * c->c22 - c->c12 * c->c02) +
+                         c->c02 * (c->c01 * c->c12 - c->c11 * c->c02));
+    return kGeneral;
+  }
+
+  // The eigenvector x of C's eigenvalue beta, an orthonormal basis u, v of x⊥ and the 2×2
+  // restriction [a b; b d] of C to it; false if x is degenerate (overflow or NaN).
+  struct Complement {
+    Vec3 x, u, v;
+    double a, b, d;
+  };
+  static bool Restrict(const Shifted& c, double beta, Complement* w) {
     // Rows of M = C − βI (symmetric); its null vector is the eigenvector of β.
-    const Vec3 m0(c00 - beta, c01, c02), m1(c01, c11 - beta, c12), m2(c02, c12, c22 - beta);
+    const Vec3 m0(c.c00 - beta, c.c01, c.c02), m1(c.c01, c.c11 - beta, c.c12),
+        m2(c.c02, c.c12, c.c22 - beta);
     const Vec3 x01 = m0.cross(m1), x02 = m0.cross(m2), x12 = m1.cross(m2);
     const double n01 = x01.squaredNorm(), n02 = x02.squaredNorm(), n12 = x12.squaredNorm();
     Vec3 x;
@@ -77,7 +134,7 @@ class SymmetricEigen3 {
     }
     // M has eigenvalues 0, μ2, μ3 with |μ2|, |μ3| ≥ √3, so nx ≥ (μ2 μ3)²/3 ≥ 3 in exact
     // arithmetic; anything far below means overflow or NaN.
-    if (!(nx >= 0.5) || !std::isfinite(nx)) return Fallback(A);
+    if (!(nx >= 0.5) || !std::isfinite(nx)) return false;
     x /= std::sqrt(nx);
     // Orthonormal u, v spanning x⊥ (u from the two larger components of x).
     Vec3 u;
@@ -87,39 +144,25 @@ class SymmetricEigen3 {
       u = Vec3(0, x[2], -x[1]) / std::sqrt(x[1] * x[1] + x[2] * x[2]);
     }
     const Vec3 v = x.cross(u);
-    // 2×2 restriction [a b; b d] of C to span(u, v), one Jacobi rotation (exact for 2×2).
-    const Vec3 cu(c00 * u[0] + c01 * u[1] + c02 * u[2], c01 * u[0] + c11 * u[1] + c12 * u[2],
-                  c02 * u[0] + c12 * u[1] + c22 * u[2]);
-    const Vec3 cv(c00 * v[0] + c01 * v[1] + c02 * v[2], c01 * v[0] + c11 * v[1] + c12 * v[2],
-                  c02 * v[0] + c12 * v[1] + c22 * v[2]);
-    const double a = u.dot(cu), b = u.dot(cv), d = v.dot(cv);
-    double t = 0, c = 1, s = 0;
-    if (b != 0) {
-      const double tau = (d - a) / (2 * b);
-      t = std::copysign(1.0, tau) / (std::abs(tau) + std::sqrt(1 + tau * tau));
-      c = 1 / std::sqrt(1 + t * t);
-      s = t * c;
-    }
-    // Eigenpairs (a − t b, c u − s v) and (d + t b, s u + c v).
-    double val[3] = {beta, a - t * b, d + t * b};
-    Vec3 vec[3] = {x, c * u - s * v, s * u + c * v};
-    // Descending order (three compare-exchanges).
-    auto order = [&](int i, int j) {
-      if (val[i] < val[j]) std::swap(val[i], val[j]), std::swap(vec[i], vec[j]);
-    };
-    order(0, 1), order(1, 2), order(0, 1);
-    for (int k = 0; k < 3; ++k) {
-      values_[k] = q + p * val[k];
-      vectors_.col(k) = vec[k];
-    }
+    const Vec3 cu(c.c00 * u[0] + c.c01 * u[1] + c.c02 * u[2],
+                  c.c01 * u[0] + c.c11 * u[1] + c.c12 * u[2],
+                  c.c02 * u[0] + c.c12 * u[1] + c.c22 * u[2]);
+    const Vec3 cv(c.c00 * v[0] + c.c01 * v[1] + c.c02 * v[2],
+                  c.c01 * v[0] + c.c11 * v[1] + c.c12 * v[2],
+                  c.c02 * v[0] + c.c12 * v[1] + c.c22 * v[2]);
+    w->x = x, w->u = u, w->v = v;
+    w->a = u.dot(cu), w->b = u.dot(cv), w->d = v.dot(cv);
     return true;
   }
 
-  // Eigenvalues, descending, and the matching orthonormal eigenvectors (columns).
-  const Vec3& values() const { return values_; }
-  const Mat3& vectors() const { return vectors_; }
+  // tan of the Jacobi rotation that diagonalises [a b; b d] exactly (Golub & Van Loan §8.5):
+  // its eigenvalues are a − t b and d + t b.
+  static double JacobiTangent(const Complement& w) {
+    if (w.b == 0) return 0;
+    const double tau = (w.d - w.a) / (2 * w.b);
+    return std::copysign(1.0, tau) / (std::abs(tau) + std::sqrt(1 + tau * tau));
+  }
 
- private:
   bool Fallback(const Mat3& A) {
     Eigen::SelfAdjointEigenSolver<Mat3> es(A);
     for (int k = 0; k < 3; ++k) {
@@ -132,5 +175,66 @@ class SymmetricEigen3 {
   Vec3 values_ = Vec3::Zero();
   Mat3 vectors_ = Mat3::Identity();
 };
+
+// Eigenvalues of a symmetric 3×3 A, descending, from SymmetricEigen3::Compute's C without a
+// libm call (sqrt and division only):
+//   1. the root farthest from the others, β with β³ − 3β = det C (= 2r), by Newton's method
+//      instead of acos/cos, on f(t) = t³ − 3t − 2|r| carried in u = 2 − t, from t = 2: f is
+//      convex and increasing on [1, 2] and its largest root lies in [√3, 2], so the iterates
+//      decrease monotonically to it; after 1, 2, 3 and 4 steps the error is below 0.046,
+//      1.7e-3, 2.5e-6 and 5.5e-12 (measured over |r| in [0, 1]), so the fifth leaves only
+//      rounding;
+//   2. the other two from the deflated quadratic t² + βt + β² − 3 = 0, t = (−β ± s)/2 with
+//      s² = 12 − 3β² = 3u(4 − u) (u keeps s² relatively accurate as the pair meets), while the
+//      pair is separated, s ≥ kPairSeparation. An error δ in det C moves the pair by about
+//      δ/(βs) and a double root by √δ, so a closer pair is found as Compute finds it, from the
+//      2×2 restriction of C to the complement of β's eigenvector (Restrict), which is exact to
+//      rounding at a repeated pair. Measured: every value within 16ε of the spectral radius
+//      on 2·10⁵ random spectra of the test's four kinds (Eigen's computeDirect: 13ε for a
+//      simple value, 3·10⁷ε at a nearly repeated pair) and within 13ε on 10⁶ random states of
+//      the paper's pyramid, 0.5 % of which take the restriction path.
+// Accuracy: absolute error O(ε‖A‖) for every value (tests/symmetric_eigen3_test.cpp). A degenerate
+// eigenvector takes Compute's fallback, Eigen's iterative solver; non-finite entries give NaN
+// values. This replaced Eigen's computeDirect in ComputeConditioning: its atan2 and sincos were
+// half of that per-step diagnostic, and it splits a nearly repeated pair by about √ε (the deflated
+// cubic alone gave κ = 2 + 2.4e-8 at the pyramid's γ = 0, where computeDirect was exact).
+inline Eigen::Vector3d SymmetricEigenvalues3(const Eigen::Matrix3d& A) {
+  using E = SymmetricEigen3;
+  constexpr double kPairSeparation = 0.1;
+  E::Shifted c;
+  switch (E::Shift(A, &c)) {
+    case E::kNonFinite:
+      return Eigen::Vector3d::Constant(std::numeric_limits<double>::quiet_NaN());
+    case E::kIsotropic:
+      return Eigen::Vector3d::Constant(c.q);
+    case E::kGeneral:
+      break;
+  }
+  // w = 1 − |r| is exact for |r| ≥ 1/2 (Sterbenz); u = 2 − t solves u³ − 6u² + 9u = 2w.
+  const double w = 1 - std::min(std::abs(c.half_det), 1.0);
+  double u = 0;
+  for (int k = 0; k < 5; ++k) u += (2 * w - u * (9 + u * (u - 6))) / (3 * (u - 1) * (u - 3));
+  const double t = 2 - u, s = std::sqrt(3 * u * (4 - u));
+  double val[3];
+  if (s >= kPairSeparation) {
+    // Roots of the |r| cubic: t > (s − t)/2 > −(t + s)/2; for r < 0 they change sign.
+    const double sign = c.half_det >= 0 ? 1.0 : -1.0;
+    val[0] = sign * t, val[1] = sign * 0.5 * (s - t), val[2] = -sign * 0.5 * (t + s);
+  } else {
+    const double beta = std::copysign(t, c.half_det);
+    E::Complement cw;
+    if (!E::Restrict(c, beta, &cw)) {
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> es(A, Eigen::EigenvaluesOnly);
+      return es.eigenvalues().reverse();
+    }
+    const double tan = E::JacobiTangent(cw);
+    val[0] = beta, val[1] = cw.a - tan * cw.b, val[2] = cw.d + tan * cw.b;
+  }
+  auto order = [&](int i, int j) {
+    if (val[i] < val[j]) std::swap(val[i], val[j]);
+  };
+  order(0, 1), order(1, 2), order(0, 1);
+  return Eigen::Vector3d(c.q + c.p * val[0], c.q + c.p * val[1], c.q + c.p * val[2]);
+}
 
 }  // namespace cmglab

@@ -6,7 +6,6 @@
 // IndexResult<N>*)` with CMGLAB_INSTANTIATE_INDEX(EvalName), and one row in
 // CMGLAB_BUILTIN_INDICES below. Nothing else lists the indices: case names, CLI help, error
 // messages, tests, benchmarks and the evaluation read this registry.
-#include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "cmglab/symmetric_eigen3.hpp"
 #include "cmglab/util.hpp"
 #include "index_internal.hpp"
 
@@ -152,15 +152,14 @@ HessianMode HessianModeFromString(std::string_view s) {
 
 template <int N>
 void ComputeConditioning(IndexWorkspace<N>* ws, IndexResult<N>* out, bool determinant_current) {
-  // Eigenvalues only, closed form for the 3×3 A (fast enough for a per-step diagnostic; its
-  // absolute error is O(ε‖A‖) like the iterative solver's). σ3 is 0 below the same resolution
-  // floor as the indices use.
+  // Eigenvalues only, in closed form without libm for the 3×3 A (a per-step diagnostic; the
+  // absolute error of a simple eigenvalue is O(ε‖A‖) like the iterative solver's,
+  // symmetric_eigen3.hpp). σ3 is 0 below the same resolution floor as the indices use.
   if (!determinant_current) internal::ComputeDeterminantData(ws);
-  Eigen::SelfAdjointEigenSolver<Mat3> es;
-  es.computeDirect(ws->kin.A, Eigen::EigenvaluesOnly);
+  const Vec3 lambda = SymmetricEigenvalues3(ws->kin.A);
   const double lam_tol = 16 * std::numeric_limits<double>::epsilon() * ws->kin.A.norm();
   for (int k = 0; k < 3; ++k) {
-    const double l = es.eigenvalues()[2 - k];
+    const double l = lambda[k];
     out->singular_values[k] = l > lam_tol ? std::sqrt(l) : 0.0;
   }
   out->det = ws->det;

@@ -152,17 +152,18 @@ double TorqueProfile::TableIntegral(int k, double t) const {
   return sum;
 }
 
-template <class Term>
-double TorqueProfile::ChannelValue(int channel, double t, Term&& term) const {
-  bool started = has_constant_[channel] != 0;
-  double v = started ? constant_[channel] : 0.0;
-  for (size_t m = 0; m < terms_[channel].size(); ++m) {
+template <class Term, class Table>
+double TorqueProfile::SumChannel(bool has_constant, double constant, size_t n, bool has_table,
+                                 Term&& term, Table&& table) {
+  bool started = has_constant;
+  double v = started ? constant : 0.0;
+  for (size_t m = 0; m < n; ++m) {
     const double x = term(m);
     v = started ? v + x : x;
     started = true;
   }
-  if (has_table()) {
-    const double x = TableValue(channel, t);
+  if (has_table) {
+    const double x = table();
     v = started ? v + x : x;
   }
   return v;
@@ -170,22 +171,29 @@ double TorqueProfile::ChannelValue(int channel, double t, Term&& term) const {
 
 void TorqueProfile::Evaluate(double t, double* out) const {
   for (int k = 0; k < channels(); ++k) {
-    out[k] = ChannelValue(k, t, [&](size_t m) {
-      const Sinusoid& s = terms_[k][m];
-      return s.amplitude * std::sin(s.frequency * t + s.phase);
-    });
+    const std::vector<Sinusoid>& terms = terms_[k];
+    out[k] = SumChannel(
+        has_constant_[k] != 0, constant_[k], terms.size(), has_table(),
+        [&](size_t m) {
+          return terms[m].amplitude * std::sin(terms[m].frequency * t + terms[m].phase);
+        },
+        [&] { return TableValue(k, t); });
   }
 }
 
 TorqueProfile::Sequence::Sequence(const TorqueProfile& profile, double dt)
-    : profile_(profile), dt_(dt) {
+    : profile_(profile), dt_(dt), has_table_(profile.has_table()) {
   if (!(dt > 0) || !std::isfinite(dt))
     throw std::invalid_argument("torque profile sequence: dt must be a positive number");
-  for (const auto& channel : profile.terms_)
-    for (const Sinusoid& s : channel) {
+  for (int c = 0; c < profile.channels(); ++c) {
+    const size_t begin = terms_.size();
+    for (const Sinusoid& s : profile.terms_[c]) {
       const double step = s.frequency * dt;
       terms_.push_back({s.amplitude, 0.0, 1.0, std::sin(step), std::cos(step)});
     }
+    channels_.push_back(
+        {begin, terms_.size(), profile.constant_[c], profile.has_constant_[c] != 0});
+  }
 }
 
 // sin and cos of ω t_k + φ from libm, the argument formed as Evaluate forms it.
@@ -214,11 +222,13 @@ void TorqueProfile::Sequence::Evaluate(long k, double* out) {
   }
   last_ = k;
   const double t = k * dt_;
-  size_t j = 0;  // the first term of channel c
-  for (int c = 0; c < profile_.channels(); ++c) {
-    out[c] = profile_.ChannelValue(
-        c, t, [&](size_t m) { return terms_[j + m].amplitude * terms_[j + m].sin; });
-    j += profile_.terms_[c].size();
+  for (size_t c = 0; c < channels_.size(); ++c) {
+    const Channel& ch = channels_[c];
+    const Term* terms = terms_.data() + ch.begin;
+    out[c] = SumChannel(
+        ch.has_constant, ch.constant, ch.end - ch.begin, has_table_,
+        [&](size_t m) { return terms[m].amplitude * terms[m].sin; },
+        [&] { return profile_.TableValue(static_cast<int>(c), t); });
   }
 }
 

@@ -90,11 +90,20 @@ class TorqueProfile {
     struct Term {
       double amplitude, sin, cos, sin_step, cos_step;
     };
+    // A channel's terms are terms_[begin, end); its constant is copied from the profile, so a
+    // step reads one flat array (the profile's vectors of vectors cost more than the recurrence).
+    struct Channel {
+      size_t begin, end;
+      double constant;
+      bool has_constant;
+    };
     void Anchor(long k);
     const TorqueProfile& profile_;
     double dt_;
     long last_ = -2;
+    bool has_table_;
     std::vector<Term> terms_;  // every sinusoid, channel by channel in the profile's order
+    std::vector<Channel> channels_;
   };
   // p(t) of a three-channel profile (torques, rates); throws std::logic_error for any other.
   Vec3 operator()(double t) const;
@@ -111,10 +120,12 @@ class TorqueProfile {
  private:
   void CheckChannel(int channel) const;
   double TableValue(int channel, double t) const;
-  // p_k(t) in the evaluation order above, term(m) giving a_km sin(ω_km t + φ_km) (Evaluate and
+  // p_k(t) in the evaluation order above from a channel's parts: the constant if has_constant,
+  // term(m) = a_km sin(ω_km t + φ_km) for m < n, then table() if has_table (Evaluate and
   // Sequence::Evaluate differ only in how they get the sine).
-  template <class Term>
-  double ChannelValue(int channel, double t, Term&& term) const;
+  template <class Term, class Table>
+  static double SumChannel(bool has_constant, double constant, size_t n, bool has_table,
+                           Term&& term, Table&& table);
   double TableSlope(int channel, double t) const;
   double TableIntegral(int channel, double t) const;
 
