@@ -12,6 +12,8 @@
 //   V1|V2|V4|V6_value, V1|V2|V4|V6_hessian (exact mode)      EvaluateIndex<4>
 //   pinv | lee_V3                                            SteeringLaw<4>::Compute, rates only
 //   kinematics                                               ComputeKinematics<4>
+//   conditioning                                ComputeConditioning<4> (σ, κ, det) on the
+//                                               kinematics' A, determinant data included
 //   torque_evaluate | torque_sequence                        a Monte Carlo-like torque profile
 //                                      (3 channels × 2 sinusoids) at t = k·dt: TorqueProfile's
 //                                      Evaluate (libm sin) or its Sequence (recurrence)
@@ -117,6 +119,19 @@ void Kin(long count) {
   }
 }
 
+void Conditioning(long count) {
+  const ArrayModel<4> model(MakePyramid(4, kDefaultSkew));
+  std::mt19937_64 rng(4);
+  std::uniform_real_distribution<double> u(-std::numbers::pi, std::numbers::pi);
+  std::vector<IndexWorkspace<4>> ring(256);
+  for (auto& ws : ring) ComputeKinematics(model, VecN<4>(u(rng), u(rng), u(rng), u(rng)), &ws.kin);
+  IndexResult<4> r;
+  for (long i = 0; i < count; ++i) {
+    ComputeConditioning<4>(&ring[i & 255], &r);
+    g_sink += r.condition_number;
+  }
+}
+
 void Torque(bool sequence, long count) {
   TorqueProfile p = TorqueProfile::Constant(Vec3::Zero());
   std::mt19937_64 rng(9);
@@ -154,6 +169,8 @@ int main(int argc, char** argv) {
     Law("lee", count);
   } else if (row == "kinematics") {
     Kin(count);
+  } else if (row == "conditioning") {
+    Conditioning(count);
   } else if (row == "torque_evaluate" || row == "torque_sequence") {
     Torque(row == "torque_sequence", count);
   } else if ((what == "value" || what == "hessian") &&

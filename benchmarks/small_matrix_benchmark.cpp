@@ -2,7 +2,9 @@
 //   SmallCholesky<n> (cmglab/small_cholesky.hpp) vs Eigen LLT / LDLT, factor + solve of an n×m
 //   right-hand side (3×3 with m = 1: pinv's FFᵀ; 4×4 with m = 4: lee's B⁻¹[Fᵀ n]);
 //   SymmetricEigen3 (cmglab/symmetric_eigen3.hpp) vs SelfAdjointEigenSolver (iterative and
-//   computeDirect) on 3×3 Gram matrices A = FFᵀ of the paper's pyramid.
+//   computeDirect) on 3×3 Gram matrices A = FFᵀ of the paper's pyramid, and the eigenvalues alone:
+//   SymmetricEigenvalues3 vs computeDirect(A, EigenvaluesOnly), which it replaced in
+//   ComputeConditioning.
 // Each iteration takes the next matrix of a ring of 256 random SPD matrices.
 //   build/benchmarks/small_matrix_benchmark --benchmark_repetitions=5
 //       --benchmark_report_aggregates_only=true
@@ -108,6 +110,25 @@ void BM_EigenComputeDirect(benchmark::State& state) {
   }
 }
 
+void BM_SymmetricEigenvalues3(benchmark::State& state) {
+  const auto& ring = GramRing();
+  size_t i = 0;
+  for (auto _ : state) {
+    Eigen::Vector3d v = cmglab::SymmetricEigenvalues3(ring[i++ & 255]);
+    benchmark::DoNotOptimize(v.data());
+  }
+}
+
+void BM_EigenComputeDirectValues(benchmark::State& state) {
+  const auto& ring = GramRing();
+  Eigen::SelfAdjointEigenSolver<cmglab::Mat3> es;
+  size_t i = 0;
+  for (auto _ : state) {
+    es.computeDirect(ring[i++ & 255], Eigen::EigenvaluesOnly);
+    benchmark::DoNotOptimize(es.eigenvalues().data());
+  }
+}
+
 BENCHMARK_TEMPLATE(BM_SmallCholesky, 3);
 BENCHMARK_TEMPLATE(BM_EigenFactor, 3, Eigen::LLT<Eigen::Matrix3d>);
 BENCHMARK_TEMPLATE(BM_EigenFactor, 3, Eigen::LDLT<Eigen::Matrix3d>);
@@ -117,6 +138,8 @@ BENCHMARK_TEMPLATE(BM_EigenFactor, 4, Eigen::LDLT<Eigen::Matrix4d>);
 BENCHMARK(BM_SymmetricEigen3);
 BENCHMARK(BM_EigenIterative);
 BENCHMARK(BM_EigenComputeDirect);
+BENCHMARK(BM_SymmetricEigenvalues3);
+BENCHMARK(BM_EigenComputeDirectValues);
 
 }  // namespace
 

@@ -11,7 +11,7 @@ build=${1:-build}
 shift || true
 rows=("$@")
 if [ ${#rows[@]} -eq 0 ]; then
-  rows=(kinematics pinv lee_V3 V1_value V1_hessian V2_value V2_hessian V4_value V4_hessian
+  rows=(kinematics conditioning pinv lee_V3 V1_value V1_hessian V2_value V2_hessian V4_value V4_hessian
         V6_value V6_hessian classify_singular classify_near classify_random)
 fi
 driver="$build/benchmarks/hot_path_driver"

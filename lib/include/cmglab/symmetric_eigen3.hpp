@@ -178,12 +178,11 @@ class SymmetricEigen3 {
 
 // Eigenvalues of a symmetric 3×3 A, descending, from SymmetricEigen3::Compute's C without a
 // libm call (sqrt and division only):
-//   1. the root farthest from the others, β with β³ − 3β = det C (= 2r), by Newton's method
-//      instead of acos/cos, on f(t) = t³ − 3t − 2|r| carried in u = 2 − t, from t = 2: f is
-//      convex and increasing on [1, 2] and its largest root lies in [√3, 2], so the iterates
-//      decrease monotonically to it; after 1, 2, 3 and 4 steps the error is below 0.046,
-//      1.7e-3, 2.5e-6 and 5.5e-12 (measured over |r| in [0, 1]), so the fifth leaves only
-//      rounding;
+//   1. the root farthest from the others, β with β³ − 3β = det C (= 2r), without acos/cos:
+//      u = 2 − β for r ≥ 0 (β is the largest root, in [√3, 2]) is an analytic function of
+//      w = 1 − |r| on [0, 1] (g(u) = u³ − 6u² + 9u − 2w has g' = 9 at u = 0 and no double root
+//      for w < 2), so a degree-4 fit starts within 2.9e-6 of it and one Halley step on g
+//      finishes (error below 1e-15 over w in [0, 1], measured against acos/cos);
 //   2. the other two from the deflated quadratic t² + βt + β² − 3 = 0, t = (−β ± s)/2 with
 //      s² = 12 − 3β² = 3u(4 − u) (u keeps s² relatively accurate as the pair meets), while the
 //      pair is separated, s ≥ kPairSeparation. An error δ in det C moves the pair by about
@@ -210,11 +209,17 @@ inline Eigen::Vector3d SymmetricEigenvalues3(const Eigen::Matrix3d& A) {
     case E::kGeneral:
       break;
   }
-  // w = 1 − |r| is exact for |r| ≥ 1/2 (Sterbenz); u = 2 − t solves u³ − 6u² + 9u = 2w.
-  const double w = 1 - std::min(std::abs(c.half_det), 1.0);
-  double u = 0;
-  for (int k = 0; k < 5; ++k) u += (2 * w - u * (9 + u * (u - 6))) / (3 * (u - 1) * (u - 3));
-  const double t = 2 - u, s = std::sqrt(3 * u * (4 - u));
+  // w = 1 − |r| is exact for |r| ≥ 1/2 (Sterbenz); u = 2 − t solves g(u) = u³ − 6u² + 9u − 2w = 0.
+  // Start: u ≈ w·Q(w), Q the degree-4 least-squares fit to u(w)/w on [0, 1] (weighted by w),
+  // within 2.9e-6 of u and exactly 0 at w = 0; then one Halley step, whose cubic convergence
+  // leaves only rounding. One division, against five for Newton's method from u = 0.
+  const double w = 1 - std::min(std::abs(c.half_det), 1.0), w2 = w * w;
+  double u =
+      w * ((0.22226584581363829 + 0.032372097193280575 * w) +
+           w2 * ((0.010814385885545666 - 0.0012848300346805243 * w) + 0.0037788047965563076 * w2));
+  const double g = u * (9 + u * (u - 6)) - 2 * w, g1 = 3 * (u - 1) * (u - 3), g2 = 6 * u - 12;
+  u -= 2 * g * g1 / (2 * g1 * g1 - g * g2);
+  const double t = 2 - u, s = std::sqrt(std::max(3 * u * (4 - u), 0.0));
   double val[3];
   if (s >= kPairSeparation) {
     // Roots of the |r| cubic: t > (s − t)/2 > −(t + s)/2; for r < 0 they change sign.
