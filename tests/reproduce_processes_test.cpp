@@ -3,6 +3,7 @@
 // wall-clock timing columns aside — including a torque-generation file with Ipopt, Ceres and NLopt
 // cases (Ipopt is not thread-safe: it stays in one process), and the progress reports.
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <fstream>
@@ -152,6 +153,46 @@ TEST(ReproduceProcesses, AFailingExperimentIsReportedAndTheOthersStillRun) {
   EXPECT_NE(r[1].log.find("cmglab: error: " + f.tomls[1].string()), std::string::npos) << r[1].log;
   EXPECT_EQ(r[2].exit_status, 0) << r[2].log;
   EXPECT_FALSE(fs::exists(ctx.out_dir / "monte_carlo"));
+}
+
+// The children run at the niceness asked for them: a stand-in program records `nice` (the
+// niceness it runs at) in a file named after its experiment.
+TEST(ReproduceProcesses, EachChildRunsAtItsNiceness) {
+  Files f;
+  const fs::path program = f.root / "report_nice.sh";
+  std::ofstream(program) << "#!/bin/sh\n# PROGRAM run FILE --out DIR\nmkdir -p \"$4\"\n"
+                            "nice > \"$4/$(basename \"$2\").nice\"\n";
+  fs::permissions(program, fs::perms::owner_all);
+  cmglab::ExperimentContext ctx{f.root / "out", false, false, nullptr};
+  const int base = ::getpriority(PRIO_PROCESS, 0);
+  const auto r = cmglab::RunExperimentProcesses(program, f.tomls, ctx, 0, {}, {0, 7, 0});
+  ASSERT_EQ(r.size(), 3u);
+  std::vector<int> seen;
+  for (size_t i = 0; i < 3; ++i) {
+    ASSERT_EQ(r[i].exit_status, 0) << r[i].log;
+    seen.push_back(std::stoi(ReadBytes(ctx.out_dir / (f.tomls[i].filename().string() + ".nice"))));
+  }
+  EXPECT_EQ(seen, (std::vector<int>{base, std::min(base + 7, 19), base}));
+  EXPECT_THROW(cmglab::RunExperimentProcesses(program, f.tomls, ctx, 0, {}, {1, 2}),
+               std::invalid_argument);
+}
+
+// The previous reproduce's CPU times pick the one file at normal priority.
+TEST(ReproduceProcesses, TheFileWithTheMostCpuTimeLastTimeKeepsNormalPriority) {
+  Files f;
+  const std::vector<fs::path> files = {"experiments/a.toml", "experiments/b.toml",
+                                       "experiments/c.toml"};
+  const int bg = cmglab::kBackgroundNiceness;
+  const fs::path csv = f.root / "reproduce_timing.csv";
+  EXPECT_EQ(cmglab::LongestFirstNiceness(files, csv), (std::vector<int>{0, 0, 0})) << "no file";
+  std::ofstream(csv) << "experiment,wall_s,cpu_s\na.toml,90,5\nb.toml,20,9.5\nc.toml,30,1\n"
+                        "benchmark pass,16,\ntotal,120,\nload_at_start,1,\n";
+  EXPECT_EQ(cmglab::LongestFirstNiceness(files, csv), (std::vector<int>{bg, 0, bg}))
+      << "the most CPU time, not the longest wall time";
+  EXPECT_EQ(cmglab::LongestFirstNiceness({"x.toml", "y.toml"}, csv), (std::vector<int>{0, 0}))
+      << "none of the files listed";
+  std::ofstream(csv) << "experiment,wall_s\nb.toml,20\n";
+  EXPECT_EQ(cmglab::LongestFirstNiceness(files, csv), (std::vector<int>{0, 0, 0})) << "no cpu_s";
 }
 
 }  // namespace

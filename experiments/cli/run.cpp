@@ -130,17 +130,27 @@ Action AddReproduce(CLI::App& app) {
     Progress progress(3);
     ExperimentContext ctx{a->out, a->quick, !a->no_plots, nullptr};
     int failed = 0;
+    // The one that took the most CPU time last time keeps normal priority, the others yield to it.
+    const std::vector<int> niceness =
+        LongestFirstNiceness(files, std::filesystem::path(a->out) / "reproduce_timing.csv");
+    std::string first;
+    if (std::count(niceness.begin(), niceness.end(), 0) == 1 && files.size() > 1) {
+      const auto i = std::find(niceness.begin(), niceness.end(), 0) - niceness.begin();
+      first = "; " + files[i].filename().string() + " at normal priority, the others at niceness " +
+              std::to_string(kBackgroundNiceness) + " (most CPU time in the last reproduce)";
+    }
     progress.Step(std::to_string(files.size()) + " experiments, " +
-                  (a->jobs > 0 ? std::to_string(a->jobs) : std::string("all")) + " at a time");
+                  (a->jobs > 0 ? std::to_string(a->jobs) : std::string("all")) + " at a time" +
+                  first);
     // Each experiment is `cmglab run FILE` in a child process: concurrent, and bit for bit what a
     // serial run writes. The benchmark pass runs afterwards, alone, so its timings are undisturbed.
     ReproduceTiming timing;
     double load[1] = {-1};
     if (::getloadavg(load, 1) == 1) timing.load_at_start = load[0];
     const auto t0 = std::chrono::steady_clock::now();
-    const auto results =
-        RunExperimentProcesses(std::filesystem::read_symlink("/proc/self/exe"), files, ctx, a->jobs,
-                               [&progress](const ProcessesStatus& st) { progress.Processes(st); });
+    const auto results = RunExperimentProcesses(
+        std::filesystem::read_symlink("/proc/self/exe"), files, ctx, a->jobs,
+        [&progress](const ProcessesStatus& st) { progress.Processes(st); }, niceness);
     timing.experiments = results;
     for (const ExperimentProcess& r : results) {
       std::istringstream log(r.log);

@@ -53,7 +53,7 @@ std::filesystem::path LogPath(size_t i) {
 
 // Starts one child; returns its pid, or -1.
 pid_t Start(const std::filesystem::path& program, const std::filesystem::path& file,
-            const ExperimentContext& ctx, const std::filesystem::path& log) {
+            const ExperimentContext& ctx, const std::filesystem::path& log, int niceness) {
   std::vector<std::string> argv = {program.string(), "run", file.string(), "--out",
                                    ctx.out_dir.string()};
   if (ctx.quick) argv.push_back("--quick");
@@ -67,6 +67,9 @@ pid_t Start(const std::filesystem::path& program, const std::filesystem::path& f
   const int fd = ::open(log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   const int null = ::open("/dev/null", O_WRONLY);
   if (fd < 0 || null < 0 || ::dup2(fd, 2) < 0 || ::dup2(null, 1) < 0) ::_exit(126);
+  // Raising the niceness cannot fail for lack of privilege; if it fails anyway, only the timing
+  // suffers.
+  if (niceness != 0 && ::nice(niceness) == -1) errno = 0;
   UnblockInterruptSignals();
   ::execv(a[0], a.data());
   ::_exit(127);
@@ -85,7 +88,10 @@ std::string ReadAndRemove(const std::filesystem::path& p) {
 
 std::vector<ExperimentProcess> RunExperimentProcesses(
     const std::filesystem::path& program, const std::vector<std::filesystem::path>& files,
-    const ExperimentContext& ctx, int jobs, const ProcessesObserver& observe) {
+    const ExperimentContext& ctx, int jobs, const ProcessesObserver& observe,
+    const std::vector<int>& niceness) {
+  if (!niceness.empty() && niceness.size() != files.size())
+    throw std::invalid_argument("reproduce: one niceness per experiment file expected");
   std::vector<ExperimentProcess> out(files.size());
   for (size_t i = 0; i < files.size(); ++i) out[i].file = files[i];
   const size_t limit = jobs > 0 ? static_cast<size_t>(jobs) : files.size();
@@ -100,7 +106,8 @@ std::vector<ExperimentProcess> RunExperimentProcesses(
         auto lock = LockCleanup();  // RegisterCleanup wants it held; RegisterChild takes it
         RegisterCleanup(log);
       }
-      const pid_t pid = Start(program, files[next], ctx, log);
+      const pid_t pid =
+          Start(program, files[next], ctx, log, niceness.empty() ? 0 : niceness[next]);
       if (pid > 0) RegisterChild(pid);
       if (pid < 0) {
         out[next].log = "could not start " + program.string() + ": fork failed";
@@ -156,6 +163,29 @@ std::vector<ExperimentProcess> RunExperimentProcesses(
 }  // namespace cmglab
 
 namespace cmglab {
+
+std::vector<int> LongestFirstNiceness(const std::vector<std::filesystem::path>& files,
+                                      const std::filesystem::path& previous) {
+  std::vector<int> niceness(files.size(), 0);
+  std::error_code ec;
+  if (!std::filesystem::exists(previous, ec)) return niceness;
+  const CsvTable t = ReadCsvTable(previous);
+  const int name = t.Column("experiment"), cpu = t.Column("cpu_s");
+  if (!t.ok || name < 0 || cpu < 0) return niceness;
+  int longest = -1;
+  double most = -1;
+  for (size_t i = 0; i < files.size(); ++i) {
+    for (const auto& row : t.rows) {
+      if (row[name] != files[i].filename().string()) continue;
+      const double c = ParseCsvNumber(row[cpu]).value_or(-1);
+      if (c > most) most = c, longest = static_cast<int>(i);
+    }
+  }
+  if (longest < 0) return niceness;
+  for (size_t i = 0; i < files.size(); ++i)
+    niceness[i] = static_cast<int>(i) == longest ? 0 : kBackgroundNiceness;
+  return niceness;
+}
 
 namespace {
 std::string OneDecimal(double x) { return FormatNumber(std::round(x * 10) / 10); }

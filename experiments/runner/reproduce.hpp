@@ -41,9 +41,22 @@ using ProcessesObserver = std::function<void(const ProcessesStatus&)>;
 // The children are registered with the interrupt handling (interrupt.hpp): an interrupted
 // reproduce stops them, and each leaves its previous complete result. OBSERVE, if set, is called
 // on the calling thread as ProcessesStatus says.
+// NICENESS, if not empty, holds one niceness increment per file for its child (nice(2); the
+// plot scripts it starts inherit it).
 std::vector<ExperimentProcess> RunExperimentProcesses(
     const std::filesystem::path& program, const std::vector<std::filesystem::path>& files,
-    const ExperimentContext& ctx, int jobs, const ProcessesObserver& observe = {});
+    const ExperimentContext& ctx, int jobs, const ProcessesObserver& observe = {},
+    const std::vector<int>& niceness = {});
+
+// The niceness increments `cmglab reproduce` gives its children: 0 for the file that took the
+// most CPU time in the previous reproduce (PREVIOUS, its reproduce_timing.csv), so that its serial
+// part (steering_benchmarks' Ipopt solves, which run one at a time) is not slowed by the others;
+// kBackgroundNiceness for the other files. All 0 if PREVIOUS is missing or unreadable or lists
+// none of FILES (by file name). CPU time, unlike wall time, does not depend on the priorities, so
+// the choice is stable from one run to the next. Only the timings depend on it.
+inline constexpr int kBackgroundNiceness = 19;
+std::vector<int> LongestFirstNiceness(const std::vector<std::filesystem::path>& files,
+                                      const std::filesystem::path& previous);
 
 // The timing of one reproduce: per experiment process its wall and CPU time, the benchmark pass's
 // wall time, the whole wall time and the 1-minute load average when it started. Written as
