@@ -107,6 +107,34 @@ class Progress {
   bool tty_;
   double last_plain_ = 0;
 };
+// Every experiments/*.toml, sorted.
+std::vector<std::filesystem::path> ExperimentFiles() {
+  std::vector<std::filesystem::path> files;
+  for (const auto& e : std::filesystem::directory_iterator(DataDir() / "experiments"))
+    if (e.path().extension() == ".toml") files.push_back(e.path());
+  std::sort(files.begin(), files.end());
+  return files;
+}
+
+// LongestFirstNiceness from the output folder's last timing, unless they run one at a time.
+std::vector<int> ReproduceNiceness(const std::vector<std::filesystem::path>& files,
+                                   const std::filesystem::path& out, int jobs) {
+  if (jobs == 1) return std::vector<int>(files.size(), 0);
+  return LongestFirstNiceness(files, out / "reproduce_timing.csv");
+}
+
+// The first progress step: how many experiments, how many at once, and which one keeps normal
+// priority (the one that took the most CPU time last time; the others yield to it).
+std::string ExperimentsStep(const std::vector<std::filesystem::path>& files, int jobs,
+                            const std::vector<int>& niceness) {
+  std::string step = std::to_string(files.size()) + " experiments, " +
+                     (jobs > 0 ? std::to_string(jobs) : std::string("all")) + " at a time";
+  if (files.size() < 2 || std::count(niceness.begin(), niceness.end(), 0) != 1) return step;
+  const auto i = std::find(niceness.begin(), niceness.end(), 0) - niceness.begin();
+  return step + "; " + files[i].filename().string() +
+         " at normal priority, the others at niceness " + std::to_string(kBackgroundNiceness) +
+         " (most CPU time in the last reproduce)";
+}
 }  // namespace
 
 Action AddReproduce(CLI::App& app) {
@@ -123,25 +151,13 @@ Action AddReproduce(CLI::App& app) {
                 "new benchmark pass");
   return [cmd, a]() -> int {
     if (!*cmd) return -1;
-    std::vector<std::filesystem::path> files;
-    for (const auto& e : std::filesystem::directory_iterator(DataDir() / "experiments"))
-      if (e.path().extension() == ".toml" && !a->evaluation_only) files.push_back(e.path());
-    std::sort(files.begin(), files.end());
+    const std::vector<std::filesystem::path> files =
+        a->evaluation_only ? std::vector<std::filesystem::path>{} : ExperimentFiles();
     Progress progress(3);
     ExperimentContext ctx{a->out, a->quick, !a->no_plots, nullptr};
     int failed = 0;
-    // The one that took the most CPU time last time keeps normal priority, the others yield to it.
-    const std::vector<int> niceness =
-        LongestFirstNiceness(files, std::filesystem::path(a->out) / "reproduce_timing.csv");
-    std::string first;
-    if (std::count(niceness.begin(), niceness.end(), 0) == 1 && files.size() > 1) {
-      const auto i = std::find(niceness.begin(), niceness.end(), 0) - niceness.begin();
-      first = "; " + files[i].filename().string() + " at normal priority, the others at niceness " +
-              std::to_string(kBackgroundNiceness) + " (most CPU time in the last reproduce)";
-    }
-    progress.Step(std::to_string(files.size()) + " experiments, " +
-                  (a->jobs > 0 ? std::to_string(a->jobs) : std::string("all")) + " at a time" +
-                  first);
+    const std::vector<int> niceness = ReproduceNiceness(files, a->out, a->jobs);
+    progress.Step(ExperimentsStep(files, a->jobs, niceness));
     // Each experiment is `cmglab run FILE` in a child process: concurrent, and bit for bit what a
     // serial run writes. The benchmark pass runs afterwards, alone, so its timings are undisturbed.
     ReproduceTiming timing;
