@@ -1,7 +1,8 @@
 // The fixed-step loop of the kinematics plant (RunTorqueGeneration, eq. 24,
 // lib/src/sim/torque_simulation.cpp) against the steps written out by hand: it computes the
-// kinematics at γ_{k+1} once, for the torque error and for the next step's law, and with
-// TorqueRunOptions::torque_recurrence it takes u^c from TorqueProfile::Sequence.
+// kinematics at γ_{k+1} once, for the torque error and for the next step's law, with
+// TorqueRunOptions::torque_recurrence it takes u^c from TorqueProfile::Sequence, and without
+// report_index it skips the reported index.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -92,6 +93,50 @@ TEST(TorqueLoop, ProfileWithoutRecurrenceIsTheFunctionOverload) {
   EXPECT_TRUE(SameBits(a.max_torque_error, b.max_torque_error));
   EXPECT_TRUE(SameBits(a.rms_torque_error, b.rms_torque_error));
   EXPECT_TRUE(SameBits(a.min_sigma3, b.min_sigma3));
+}
+
+// Without the reported index (TorqueRunOptions::report_index = false, the Monte Carlo's setting)
+// a law that evaluates no index of its own reports index value 0 and nothing else changes: the
+// torque error and condition number of every step and every other statistic are the same bits.
+// lee evaluates its own index, so its index values stay.
+TEST(TorqueLoop, WithoutTheReportedIndexOnlyTheIndexValuesChange) {
+  const ArrayModel<4> model(MakePyramid(4, kDefaultSkew));
+  const TorqueProfile u = TwoTermProfile();
+  TorqueRunOptions on = EveryStep(2.0), off = on;
+  off.report_index = false;
+  for (const char* name : {"pinv", "sr", "sda", "lg", "lee"}) {
+    LawOptions o;
+    o.law = name;
+    const auto law = MakeSteeringLaw<4>(o);
+    const TorqueRunResult a = RunTorqueGeneration<4>(*law, model, kStart, u, on);
+    const TorqueRunResult b = RunTorqueGeneration<4>(*law, model, kStart, u, off);
+    ASSERT_EQ(a.torque_error.size(), 2000u) << name;
+    ASSERT_EQ(b.torque_error.size(), 2000u) << name;
+    const bool own_index = std::string(name) == "lee";
+    for (size_t k = 0; k < 2000; ++k) {
+      ASSERT_TRUE(SameBits(a.torque_error[k], b.torque_error[k])) << name << " step " << k;
+      ASSERT_TRUE(SameBits(a.condition_number[k], b.condition_number[k])) << name << " step " << k;
+      if (own_index) {
+        ASSERT_TRUE(SameBits(a.index_value[k], b.index_value[k])) << name << " step " << k;
+      } else {
+        ASSERT_EQ(b.index_value[k], 0.0) << name << " step " << k;
+      }
+    }
+    const TorqueRunStats &sa = a.stats, &sb = b.stats;
+    if (!own_index) {
+      EXPECT_NE(sa.max_index_value, 0.0) << name << ": reported with the option on";
+    }
+    EXPECT_EQ(sb.max_index_value, own_index ? sa.max_index_value : 0.0) << name;
+    for (int i = 0; i < 4; ++i) EXPECT_TRUE(SameBits(sa.final_gamma[i], sb.final_gamma[i])) << name;
+    for (auto field : {&TorqueRunStats::max_torque_error, &TorqueRunStats::rms_torque_error,
+                       &TorqueRunStats::max_condition_number,
+                       &TorqueRunStats::mean_condition_number, &TorqueRunStats::max_rate_norm,
+                       &TorqueRunStats::min_sigma3, &TorqueRunStats::fraction_favourable})
+      EXPECT_TRUE(SameBits(sa.*field, sb.*field)) << name;
+    for (auto field : {&TorqueRunStats::fallback_steps, &TorqueRunStats::singular_steps,
+                       &TorqueRunStats::nonfinite_steps, &TorqueRunStats::excess_error_steps})
+      EXPECT_EQ(sa.*field, sb.*field) << name;
+  }
 }
 
 // On, u^c comes from the recurrence: every step within the Sequence's drift bound of Evaluate

@@ -50,6 +50,7 @@ Settings Read(const Config& cfg, bool quick) {
   s.sim.dt = sim.Number("dt", 0.001, Range::Positive());
   s.sim.duration = sim.Number("duration", 40.0, Range::Positive());
   s.sim.record = false;
+  s.sim.report_index = false;  // runs.csv has no index column
   if (s.sim.duration / s.sim.dt > 1e8) sim.Fail("dt", "gives more than 1e8 steps per run");
   if (std::lround(s.sim.duration / s.sim.dt) < 1) sim.Fail("duration", "gives no step");
 

@@ -83,6 +83,7 @@ TorqueRunResult RunLoop(const SteeringLaw<N>& law, const ArrayModel<N>& model,
   TorqueRunStats& s = res.stats;
   const long steps = std::lround(o.duration / o.dt);
   SteerWorkspace<N> ws;
+  ws.report_index = o.report_index;
   ws.command_preview = preview;  // a law that predicts the command may ask for u(t') (mpc)
   SteerResult<N> r;
   VecN<N> gamma = gamma0;

@@ -111,14 +111,17 @@ void SteeringLaw<N>::ComputeOnKinematics(const Vec3& u, double t, SteerWorkspace
     out->condition_number = 0.0;
     return;
   }
-  if (!have_index) {
+  const bool report = !have_index && ws->report_index;
+  if (report) {
     EvaluateIndexOnKinematics<N>(options_.index, {options_.hessian, 0.0}, Order::kValue, &ws->index,
                                  &ir);
     out->index_value = ir.value;
+  } else if (!have_index) {
+    out->index_value = 0.0;
   }
-  // Without have_index the index was just evaluated on ws->index.kin here, so its determinant
-  // data are current; so they are when a law that evaluated it says it left them alone.
-  ComputeConditioning<N>(&ws->index, &ir, !have_index || index_workspace_current_);
+  // An index just evaluated here on ws->index.kin left its determinant data current; so did one
+  // the law evaluated if the law says it left them alone.
+  ComputeConditioning<N>(&ws->index, &ir, report || (have_index && index_workspace_current_));
   out->condition_number = ir.condition_number;
   out->diagnostics.singular = ir.singular_values[2] == 0.0;
 }

@@ -34,6 +34,10 @@ struct TorqueRunOptions {
   // Off by default: the command is evaluated at every step (Monte Carlo turns it on,
   // docs/performance.md#torque-recurrence).
   bool torque_recurrence = false;
+  // SteerWorkspace::report_index: false skips the reported index of a law that does not evaluate
+  // one itself (its index_value, the series' and max_index_value, read 0; nothing else changes).
+  // The Monte Carlo, which reports no index, turns it off.
+  bool report_index = true;
 };
 
 // One row of the series: the state at step k = i * sample_stride, and the peaks over the steps

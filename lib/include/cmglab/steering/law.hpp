@@ -133,6 +133,10 @@ struct SteerWorkspace {
   // the rates, torque and law diagnostics are filled (index_value and condition_number read 0
   // unless the law evaluated its index anyway) — for timing the law itself.
   bool diagnostics = true;
+  // With diagnostics: evaluate the reported index (LawOptions::index) for a law that does not
+  // evaluate one itself (pinv, sr, sda, lg, …). Off, such a law's index_value reads 0 and the
+  // condition number is computed as before (a caller that reports no index, the Monte Carlo).
+  bool report_index = true;
   IndexWorkspace<N> index;      // kinematics at γ and the index intermediates
   IndexResult<N> index_result;  // the last index evaluation of this step
   // lee (eq. 7): B = W + cB̂, its floored inverse (remedy on), Y = B⁻¹Fᵀ and B⁻¹n, n = ∂V/∂γ.
