@@ -193,6 +193,8 @@ TEST(ReproduceProcesses, TheFileWithTheMostCpuTimeLastTimeKeepsNormalPriority) {
       << "none of the files listed";
   std::ofstream(csv) << "experiment,wall_s\nb.toml,20\n";
   EXPECT_EQ(cmglab::LongestFirstNiceness(files, csv), (std::vector<int>{0, 0, 0})) << "no cpu_s";
+  std::ofstream(csv) << "experiment,wall_s,cpu_s\nb.toml,\"20\n";
+  EXPECT_EQ(cmglab::LongestFirstNiceness(files, csv), (std::vector<int>{0, 0, 0})) << "malformed";
 }
 
 }  // namespace

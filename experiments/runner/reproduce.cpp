@@ -167,9 +167,12 @@ namespace cmglab {
 std::vector<int> LongestFirstNiceness(const std::vector<std::filesystem::path>& files,
                                       const std::filesystem::path& previous) {
   std::vector<int> niceness(files.size(), 0);
-  std::error_code ec;
-  if (!std::filesystem::exists(previous, ec)) return niceness;
-  const CsvTable t = ReadCsvTable(previous);
+  CsvTable t;
+  try {
+    t = ReadCsvTable(previous);  // ok = false if missing
+  } catch (const CsvError&) {
+    return niceness;  // a malformed timing file only costs the schedule
+  }
   const int name = t.Column("experiment"), cpu = t.Column("cpu_s");
   if (!t.ok || name < 0 || cpu < 0) return niceness;
   int longest = -1;

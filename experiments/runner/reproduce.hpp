@@ -51,9 +51,9 @@ std::vector<ExperimentProcess> RunExperimentProcesses(
 // The niceness increments `cmglab reproduce` gives its children: 0 for the file that took the
 // most CPU time in the previous reproduce (PREVIOUS, its reproduce_timing.csv), so that its serial
 // part (steering_benchmarks' Ipopt solves, which run one at a time) is not slowed by the others;
-// kBackgroundNiceness for the other files. All 0 if PREVIOUS is missing or unreadable or lists
-// none of FILES (by file name). CPU time, unlike wall time, does not depend on the priorities, so
-// the choice is stable from one run to the next. Only the timings depend on it.
+// kBackgroundNiceness for the other files. All 0 if PREVIOUS is missing, unreadable or malformed or
+// lists none of FILES (by file name). CPU time, unlike wall time, does not depend on the
+// priorities, so the choice is stable from one run to the next. Only the timings depend on it.
 inline constexpr int kBackgroundNiceness = 19;
 std::vector<int> LongestFirstNiceness(const std::vector<std::filesystem::path>& files,
                                       const std::filesystem::path& previous);
