@@ -8,6 +8,7 @@
 #include <random>
 
 #include "cmglab/sim/monte_carlo_draws.hpp"
+#include "cmglab/sim/torque_batch.hpp"
 #include "cmglab/sim/torque_simulation.hpp"
 #include "cmglab/steering/law.hpp"
 
@@ -157,6 +158,50 @@ MONTE_CARLO_BENCHMARK(lee_V5, Law("lee", IndexId::kV5));
 MONTE_CARLO_BENCHMARK(sr, Law("sr"));
 MONTE_CARLO_BENCHMARK(sda, Law("sda"));
 MONTE_CARLO_BENCHMARK(lg, Law("lg"));
+
+// Four Monte Carlo runs (runs 0–3 of seed 20141201, drawn as above, 2 s each) with the Monte
+// Carlo's own options (recurrence on, no reported index): Arg 0 one after another through the
+// scalar loop, Arg 1 batched, one run per lane (RunTorqueGenerationBatch4; the same bits).
+// items = simulated steps.
+void BM_MonteCarloBatch(benchmark::State& state, LawOptions o) {
+  const Array array = MakePyramid(4, kDefaultSkew);
+  const ArrayModel<kDynamic> draw_model(array);
+  MonteCarloDrawOptions d;
+  d.max_start_condition = 10;
+  d.amplitude = {0.2, 0.6};
+  d.frequency = {1.0, 3.0};
+  d.duration = 2.0;
+  const mc::EnvelopeTable table(array);
+  std::vector<MonteCarloDraw> draws;
+  VecN<4> gamma0[4];
+  const TorqueProfile* torque[4];
+  for (int j = 0; j < 4; ++j)
+    draws.push_back(DrawMonteCarloRun(d, 20141201, draw_model, &table, j));
+  for (int j = 0; j < 4; ++j) gamma0[j] = draws[j].start.gamma0, torque[j] = &draws[j].torque;
+  const ArrayModel<4> model(array);
+  TorqueRunOptions ro;
+  ro.duration = 2.0;
+  ro.record = false;
+  ro.report_index = false;
+  ro.torque_recurrence = true;
+  const auto law = MakeSteeringLaw<4>(o);
+  TorqueRunStats stats[4];
+  for (auto _ : state) {
+    if (state.range(0) == 0) {
+      for (int j = 0; j < 4; ++j)
+        stats[j] = RunTorqueGeneration<4>(*law, model, gamma0[j], *torque[j], ro).stats;
+    } else if (!RunTorqueGenerationBatch4(o, model, gamma0, torque, ro, stats)) {
+      state.SkipWithError("the batch refused these runs");
+      break;
+    }
+    benchmark::DoNotOptimize(stats[3].max_torque_error);
+  }
+  state.SetItemsProcessed(state.iterations() * 4 * 2000);
+}
+BENCHMARK_CAPTURE(BM_MonteCarloBatch, pinv, Law("pinv"))
+    ->Arg(0)
+    ->Arg(1)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

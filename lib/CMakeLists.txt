@@ -25,4 +25,5 @@ endforeach()
 # capture types of the file's anonymous namespace to header templates (Rk4Interval), which GCC
 # flags (-Wsubobject-linkage) once the file is included into a unity source.
 set_source_files_properties(src/sim/attitude_simulation.cpp src/sim/spacecraft_servo_loop.cpp
+                            src/sim/torque_batch4.cpp
                             PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)

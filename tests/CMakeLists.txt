@@ -62,7 +62,7 @@ cmglab_add_test_program(singularity_tests SOURCES
 # servo (conservation, RK4 order, no NaN).
 cmglab_add_test_program(sim_tests SOURCES
   spacecraft_dynamics_test.cpp torque_profile_test.cpp scenario_test.cpp
-  torque_series_peak_test.cpp torque_loop_test.cpp monte_carlo_draws_test.cpp
+  torque_series_peak_test.cpp torque_loop_test.cpp torque_batch_test.cpp monte_carlo_draws_test.cpp
   ideal_closed_loop_test.cpp
   spacecraft_hot_path_test.cpp gimbal_servo_test.cpp spacecraft_sampled_servo_test.cpp)
 
