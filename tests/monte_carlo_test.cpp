@@ -157,6 +157,25 @@ TEST_F(MonteCarloSweep, IpoptCaseGivesTheSameFilesOnOneAndTwoThreads) {
   EXPECT_EQ(ReadCsv(two / "runs.csv").rows.size(), 18u) << "6 runs × 3 cases";
 }
 
+// [monte_carlo] batch: pinv (the case with a batched kernel) four runs per loop, runs 8 and 9 and
+// the other cases one by one; the files are the same bytes as the scalar sweep's, with the libm
+// command and with the recurrence.
+TEST_F(MonteCarloSweep, BatchedAndScalarSweepsWriteTheSameFiles) {
+  for (const char* recurrence : {"false", "true"}) {
+    for (const char* batch : {"1", "4", "\"auto\""}) {
+      std::string text = kSmall;
+      text.replace(text.find("seed = 7"), 8, std::string("seed = 7\nbatch = ") + batch);
+      text.replace(text.find("terms = 2"), 9, std::string("terms = 2\nrecurrence = ") + recurrence);
+      WriteFile(file_, text);
+      Sweep(std::string("batch") + (batch[0] == '"' ? "auto" : batch) + recurrence, Threads(2));
+    }
+    const std::string r = recurrence;
+    const fs::path one = tmp_.path() / ("batch1" + r) / "monte_carlo";
+    ExpectSameResults(one, tmp_.path() / ("batch4" + r) / "monte_carlo", "batch 4, " + r);
+    ExpectSameResults(one, tmp_.path() / ("batchauto" + r) / "monte_carlo", "batch auto, " + r);
+  }
+}
+
 TEST_F(MonteCarloSweep, RegistryRunWritesTheSameFiles) {
   const fs::path out = tmp_.path() / "registry";
   const ExperimentReport rep = RunExperimentFile(file_.string(), Quiet(out));
@@ -339,6 +358,11 @@ INSTANTIATE_TEST_SUITE_P(
                 "must be 0 (accept every start) or >= 1"},
         BadToml{"recurrence_not_bool", kHead + kMc + "[torque]\nrecurrence = 1\n",
                 "key 'torque.recurrence': must be true or false"},
+        BadToml{"batch_two", kHead + kMc + "batch = 2\n",
+                "key 'monte_carlo.batch': expected \"auto\", 1 or 4 (got 2)"},
+        BadToml{"batch_word", kHead + kMc + "batch = \"fast\"\n",
+                "key 'monte_carlo.batch': expected \"auto\", 1 or 4 (got \"fast\")"},
+        BadToml{"batch_bool", kHead + kMc + "batch = true\n", "key 'monte_carlo.batch'"},
         BadToml{"confidence", kHead + kMc + "[summary]\nconfidence = 1\n",
                 "key 'summary.confidence': must be (0, 1)"},
         BadToml{"unknown_case", "experiment = \"monte_carlo\"\ncases = [\"pinv\", \"foo\"]\n" + kMc,

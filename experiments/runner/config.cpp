@@ -40,6 +40,11 @@ const toml::node* ConfigTable::Get(const std::string& key) const {
 
 bool ConfigTable::Has(const std::string& key) const { return table_ && table_->contains(key); }
 
+bool ConfigTable::IsString(const std::string& key) const {
+  const toml::node* n = table_ ? table_->get(key) : nullptr;
+  return n && n->is_string();
+}
+
 std::string ConfigTable::Where(const std::string& key) const {
   const toml::node* n = (!key.empty() && table_) ? table_->get(key) : table_;
   return Loc(shared_->file, n);

@@ -64,6 +64,7 @@ class ConfigTable {
   std::vector<std::string> Strings(const std::string& key,
                                    std::optional<std::vector<std::string>> def) const;
   bool Has(const std::string& key) const;
+  bool IsString(const std::string& key) const;  // present and a string
   // A sub-table; an absent optional sub-table reads as empty (all defaults).
   ConfigTable Table(const std::string& key, bool required = false) const;
   // Where this table is: "FILE:LINE:COL" or "FILE".

@@ -4,6 +4,7 @@
 #include <numbers>
 #include <optional>
 
+#include "cmglab/sim/torque_batch.hpp"
 #include "monte_carlo_internal.hpp"
 #include "output.hpp"
 
@@ -21,6 +22,20 @@ Interval ReadRange(const ConfigTable& t, const std::string& key, Interval def, d
     t.Fail(key, "must lie within [" + FormatNumber(min) + ", " + FormatNumber(max) + "] (got [" +
                     FormatNumber(v[0]) + ", " + FormatNumber(v[1]) + "])");
   return {v[0], v[1]};
+}
+
+// [monte_carlo] batch = "auto" | 1 | 4 (default "auto": 4 where the CPU has AVX2, else 1).
+int ReadBatch(const ConfigTable& mc) {
+  const char* expected = "expected \"auto\", 1 or 4";
+  if (!mc.Has("batch") || mc.IsString("batch")) {
+    const std::string v = mc.String("batch", "auto");
+    if (v != "auto") mc.Fail("batch", std::string(expected) + " (got \"" + v + "\")");
+    return torque_batch_detail::HasAvx2() ? kTorqueBatchLanes : 1;
+  }
+  const long long b = mc.Integer("batch");
+  if (b != 1 && b != kTorqueBatchLanes)
+    mc.Fail("batch", std::string(expected) + " (got " + std::to_string(b) + ")");
+  return static_cast<int>(b);
 }
 
 }  // namespace
@@ -44,6 +59,7 @@ Settings Read(const Config& cfg, bool quick) {
   s.runs = mc.Integer("runs", std::nullopt, 1, 10'000'000);
   s.seed = static_cast<uint64_t>(mc.Integer("seed", std::nullopt, 0));
   const long quick_runs = mc.Integer("quick_runs", 16, 1, 10'000'000);
+  s.batch = ReadBatch(mc);
   const double quick_duration = mc.Number("quick_duration", 2.0, Range::Positive());
 
   const ConfigTable sim = root.Table("simulation");

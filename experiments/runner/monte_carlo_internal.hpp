@@ -35,6 +35,9 @@ struct Settings {
   int bootstrap = 2000;
   double confidence = 0.95, alpha = 0.05;
   bool quick = false;
+  // [monte_carlo] batch: runs per batched loop (1 = the scalar loop; 4 = RunTorqueGenerationBatch4
+  // for the cases that have a batched kernel). "auto" reads as 4 where the CPU has AVX2, else 1.
+  int batch = 1;
 };
 
 // Reads the experiment file (experiment = "monte_carlo"); --quick caps the runs and the horizon.
