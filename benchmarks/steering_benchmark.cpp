@@ -198,10 +198,11 @@ void BM_MonteCarloBatch(benchmark::State& state, LawOptions o) {
   }
   state.SetItemsProcessed(state.iterations() * 4 * 2000);
 }
-BENCHMARK_CAPTURE(BM_MonteCarloBatch, pinv, Law("pinv"))
-    ->Arg(0)
-    ->Arg(1)
-    ->Unit(benchmark::kMillisecond);
+#define MONTE_CARLO_BATCH_BENCHMARK(name, law) \
+  BENCHMARK_CAPTURE(BM_MonteCarloBatch, name, law)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
+MONTE_CARLO_BATCH_BENCHMARK(pinv, Law("pinv"));
+MONTE_CARLO_BATCH_BENCHMARK(sr, Law("sr"));
+MONTE_CARLO_BATCH_BENCHMARK(lg, Law("lg"));
 
 }  // namespace
 

@@ -127,35 +127,38 @@ std::vector<bool> Variants() {
 TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
   const ArrayModel<4> model(MakePyramid(4, kDefaultSkew));
   const Runs runs = EightRuns();
-  LawOptions o;
-  o.law = "pinv";
-  long fallbacks = 0, singular_starts = 0;
-  for (bool recurrence : {true, false}) {
-    const TorqueRunOptions run = MonteCarloRun(1.5, recurrence);
-    ASSERT_TRUE(HasTorqueBatchKernel(o, run));
-    std::vector<TorqueRunStats> scalar;
-    for (size_t k = 0; k < runs.starts.size(); ++k)
-      scalar.push_back(Scalar(o, model, runs.starts[k], runs.torque[k], run));
-    for (bool avx2 : Variants()) {
-      for (size_t group = 0; group < 8; group += 4) {
-        const TorqueProfile* u[4];
-        for (int j = 0; j < 4; ++j) u[j] = &runs.torque[group + j];
-        TorqueRunStats batch[4];
-        ASSERT_TRUE(
-            torque_batch_detail::RunVariant(avx2, o, model, &runs.starts[group], u, run, batch));
-        for (int j = 0; j < 4; ++j) {
-          EXPECT_EQ(Differences(batch[j], scalar[group + j]), "")
-              << "run " << group + j << (avx2 ? " avx2" : " baseline")
-              << (recurrence ? " recurrence" : " libm");
+  for (const char* name : {"pinv", "sr", "lg"}) {
+    LawOptions o;
+    o.law = name;
+    long fallbacks = 0;
+    for (bool recurrence : {true, false}) {
+      const TorqueRunOptions run = MonteCarloRun(1.5, recurrence);
+      ASSERT_TRUE(HasTorqueBatchKernel(o, run)) << name;
+      std::vector<TorqueRunStats> scalar;
+      for (size_t k = 0; k < runs.starts.size(); ++k)
+        scalar.push_back(Scalar(o, model, runs.starts[k], runs.torque[k], run));
+      for (bool avx2 : Variants()) {
+        for (size_t group = 0; group < 8; group += 4) {
+          const TorqueProfile* u[4];
+          for (int j = 0; j < 4; ++j) u[j] = &runs.torque[group + j];
+          TorqueRunStats batch[4];
+          ASSERT_TRUE(
+              torque_batch_detail::RunVariant(avx2, o, model, &runs.starts[group], u, run, batch));
+          for (int j = 0; j < 4; ++j) {
+            EXPECT_EQ(Differences(batch[j], scalar[group + j]), "")
+                << name << ", run " << group + j << (avx2 ? ", avx2" : ", baseline")
+                << (recurrence ? ", recurrence" : ", libm");
+          }
         }
       }
+      for (const TorqueRunStats& s : scalar) fallbacks += s.fallback_steps;
     }
-    for (const TorqueRunStats& s : scalar) fallbacks += s.fallback_steps;
-    singular_starts += scalar[6].fallback_steps > 0;
+    // pinv and lg fall back at the singular start (sr's λ keeps its matrix regular): the
+    // comparison above covers the lanes that leave the common path.
+    if (std::string(name) != "sr") {
+      EXPECT_GT(fallbacks, 0) << name;
+    }
   }
-  // The runs took the paths off the common one (else the comparison above tests less).
-  EXPECT_GT(fallbacks, 0);
-  EXPECT_EQ(singular_starts, 2);
 }
 
 // A perturbed lane is seen in that lane only: the lanes do not share state, and the comparison

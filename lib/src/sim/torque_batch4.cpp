@@ -1,4 +1,5 @@
-// Batched torque generation (torque_batch.hpp): four runs of pinv stepped together, one per lane.
+// Batched torque generation (torque_batch.hpp): four runs of pinv, sr or lg stepped together, one
+// per lane.
 //
 // Layout (structure of arrays): every per-run scalar of RunLoop (torque_simulation.cpp) is a
 // V4d, lane j = run j: the angles g[i], the entries of F (f[r][i]) and of A = FFᵀ (a[9],
@@ -9,214 +10,40 @@
 // every run with the scalar loop, bit for bit. The whole loop is compiled twice, for baseline
 // x86-64 and for AVX2 (target attribute, no FMA), and chosen at run time.
 #include <chrono>
-#include <cmath>
-#include <cstring>
-#include <limits>
 #include <stdexcept>
-#include <vector>
+#include <string>
 
-#include "../sincos_lanes.hpp"
 #include "../steering/laws_internal.hpp"
 #include "cmglab/sim/torque_batch.hpp"
-#include "cmglab/symmetric_eigen3.hpp"
+#include "torque_batch_lanes.hpp"
 
-// The helpers below take and return vectors by value; every one is always inlined into one of the
-// two variants, so no vector crosses a call and GCC's note on the ABI of AVX-sized vectors does
-// not apply.
-#pragma GCC diagnostic ignored "-Wpsabi"
-// Every V4d kept in memory is declared alignas(32): in this file's baseline compilation GCC gives
-// the 32-byte vector type 16-byte alignment, while the AVX2 variant accesses it with aligned
-// 32-byte moves (a vector<Term> without it crashed there).
+#pragma GCC diagnostic ignored "-Wpsabi"  // as in torque_batch_lanes.hpp
 
 namespace cmglab {
 
 namespace {
 
-using internal::sincos_lanes::SinCosLanes;
-using internal::sincos_lanes::V4d;
-using internal::sincos_lanes::V4l;
-using Mask = decltype(V4d{} < V4d{});  // lane masks of comparisons (all bits set = true)
+using namespace internal::batch;
 
-#define CMGLAB_BATCH_INLINE inline __attribute__((always_inline))
+// The laws with a batched step (HasTorqueBatchKernel), and what each reads of LawOptions.
+enum class LawKind { kPinv, kSr, kLg };
 
-constexpr double kInf = std::numeric_limits<double>::infinity();
-
-CMGLAB_BATCH_INLINE V4d Splat(double x) { return V4d{x, x, x, x}; }
-CMGLAB_BATCH_INLINE V4d Select(const Mask& m, const V4d& a, const V4d& b) {
-  return (V4d)(((V4l)a & (V4l)m) | ((V4l)b & ~(V4l)m));
-}
-CMGLAB_BATCH_INLINE bool All(const Mask& m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
-CMGLAB_BATCH_INLINE V4d Abs(const V4d& x) {
-  const V4l magnitude = {~0ull >> 1, ~0ull >> 1, ~0ull >> 1, ~0ull >> 1};
-  return (V4d)((V4l)x & magnitude);
-}
-// std::max(a, b) and std::min(a, b) lane by lane: (a < b) ? b : a and (b < a) ? b : a.
-CMGLAB_BATCH_INLINE V4d Max(const V4d& a, const V4d& b) { return Select(a < b, b, a); }
-CMGLAB_BATCH_INLINE V4d Min(const V4d& a, const V4d& b) { return Select(b < a, b, a); }
-CMGLAB_BATCH_INLINE V4d Sqrt(const V4d& x) {
-  return V4d{std::sqrt(x[0]), std::sqrt(x[1]), std::sqrt(x[2]), std::sqrt(x[3])};
-}
-// Lane j is finite in every one of x[0…n−1] (AllFinite's Σ x·0 == 0, per lane).
-template <int n>
-CMGLAB_BATCH_INLINE Mask Finite(const V4d* x) {
-  V4d s = x[0] * 0.0;
-  for (int i = 1; i < n; ++i) s = s + x[i] * 0.0;
-  return s == 0.0;
-}
-
-// TorqueProfile::Sequence for four profiles of one shape: the same anchors (libm, per lane), the
-// same recurrence and the same summation (SumChannel) per lane.
-class alignas(32) SequenceLanes {
- public:
-  // False if the profiles differ in shape or have a table (the batch is then not run).
-  // recurrence: TorqueRunOptions::torque_recurrence (else every step is an anchor: libm's sin of
-  // the argument TorqueProfile::Evaluate forms, the same bits as Evaluate).
-  bool Init(const TorqueProfile* const* p, double dt, bool recurrence) {
-    dt_ = dt;
-    recurrence_ = recurrence;
-    for (int c = 0; c < 3; ++c) {
-      const size_t n = p[0]->sinusoids(c).size();
-      const bool has_constant = p[0]->has_constant(c);
-      begin_[c] = terms_.size();
-      for (int j = 0; j < 4; ++j)
-        if (p[j]->channels() != 3 || p[j]->has_table() || p[j]->sinusoids(c).size() != n ||
-            p[j]->has_constant(c) != has_constant)
-          return false;
-      has_constant_[c] = has_constant;
-      for (int j = 0; j < 4; ++j) constant_[c][j] = p[j]->constant(c);
-      for (size_t m = 0; m < n; ++m) {
-        Term t{};
-        for (int j = 0; j < 4; ++j) {
-          const TorqueProfile::Sinusoid& s = p[j]->sinusoids(c)[m];
-          const double step = s.frequency * dt;
-          t.amplitude[j] = s.amplitude, t.frequency[j] = s.frequency, t.phase[j] = s.phase;
-          t.sin_step[j] = std::sin(step), t.cos_step[j] = std::cos(step);
-        }
-        terms_.push_back(t);
-      }
-      end_[c] = terms_.size();
-    }
-    return true;
-  }
-
-  CMGLAB_BATCH_INLINE void Evaluate(long k, V4d u[3]) {
-    if (!recurrence_ || k != last_ + 1 || k % TorqueProfile::Sequence::kAnchorEvery == 0) {
-      const double t = k * dt_;
-      for (Term& term : terms_)
-        for (int j = 0; j < 4; ++j) {
-          const double x = term.frequency[j] * t + term.phase[j];
-          term.sin[j] = std::sin(x);
-          term.cos[j] = std::cos(x);
-        }
-    } else {
-      for (Term& term : terms_) {
-        const V4d s = term.sin * term.cos_step + term.cos * term.sin_step;
-        term.cos = term.cos * term.cos_step - term.sin * term.sin_step;
-        term.sin = s;
-      }
-    }
-    last_ = k;
-    for (int c = 0; c < 3; ++c) {
-      bool started = has_constant_[c];
-      V4d v = started ? constant_[c] : Splat(0.0);
-      for (size_t m = begin_[c]; m < end_[c]; ++m) {
-        const V4d x = terms_[m].amplitude * terms_[m].sin;
-        v = started ? v + x : x;
-        started = true;
-      }
-      u[c] = v;
-    }
-  }
-
- private:
-  struct alignas(32) Term {
-    V4d amplitude, frequency, phase, sin, cos, sin_step, cos_step;
-  };
-  std::vector<Term> terms_;
-  size_t begin_[3], end_[3];
-  bool has_constant_[3];
-  alignas(32) V4d constant_[3];
-  double dt_ = 0;
-  long last_ = -2;
-  bool recurrence_ = true;
+struct LawLanes {
+  LawKind kind;
+  LawOptions options;
 };
 
-// F and A = FFᵀ of four runs (Kinematics4: eq. 3 with SinCosLanes, A in Eigen's orders).
-struct alignas(32) KinematicsLanes {
-  alignas(32) V4d f[3][4];  // f[r][i] = F(r, i)
-  alignas(32) V4d a[9];     // A, column-major
-};
-
-// Σ_i x_i y_i over the four gimbals: ((p0 + p1) + p2) + p3, and (p0 + p1) + (p2 + p3).
-CMGLAB_BATCH_INLINE V4d SumInSequence(const V4d* x, const V4d* y) {
-  return ((x[0] * y[0] + x[1] * y[1]) + x[2] * y[2]) + x[3] * y[3];
-}
-CMGLAB_BATCH_INLINE V4d SumInPairs(const V4d* x, const V4d* y) {
-  return (x[0] * y[0] + x[1] * y[1]) + (x[2] * y[2] + x[3] * y[3]);
-}
-
-// False if some lane has an angle outside SinCos4's range (the scalar loop then takes libm's
-// sin/cos, or throws for a non-finite angle: the batch is not run).
-CMGLAB_BATCH_INLINE bool ComputeKinematics(const ArrayModel<4>& m, const V4d g[4],
-                                           KinematicsLanes* k) {
-  Mask ok = Abs(g[0]) <= kSinCos4MaxArgument;
-  for (int i = 1; i < 4; ++i) ok &= Abs(g[i]) <= kSinCos4MaxArgument;
-  if (!All(ok)) return false;
-  for (int i = 0; i < 4; ++i) {
-    alignas(32) V4d s, c;
-    SinCosLanes(g[i], &s, &c);
-    for (int r = 0; r < 3; ++r) k->f[r][i] = c * m.f0(r, i) - s * m.h0(r, i);
-  }
-  // A_rs = ((p0 + p1) + p2) + p3, p_i = F_ri F_si, for A00 A01 A02 A11 A12 (and their mirrors in
-  // rows 0–1); (p0 + p1) + (p2 + p3) for A20 A21 A22 (kinematics.hpp, sincos4.hpp).
-  const V4d(&f)[3][4] = k->f;
-  k->a[0] = SumInSequence(f[0], f[0]), k->a[1] = SumInSequence(f[0], f[1]);
-  k->a[2] = SumInPairs(f[0], f[2]), k->a[3] = k->a[1], k->a[4] = SumInSequence(f[1], f[1]);
-  k->a[5] = SumInPairs(f[1], f[2]), k->a[6] = SumInSequence(f[0], f[2]);
-  k->a[7] = SumInSequence(f[1], f[2]), k->a[8] = SumInPairs(f[2], f[2]);
-  return true;
-}
-
-Mat3 LaneA(const KinematicsLanes& k, int j) {
-  Mat3 A;
-  for (int e = 0; e < 9; ++e) A.data()[e] = k.a[e][j];
-  return A;
-}
-
-// The pinv law of one lane as the scalar law computes it (PinvRule, then the base's check of the
-// rates): for the lanes that leave the common path. Returns whether the SVD fallback was used.
-[[gnu::noinline]] bool ScalarPinvLane(const KinematicsLanes& k, const V4d u[3], int j,
-                                      double rates[4]) {
-  const Mat3 A = LaneA(k, j);
-  Mat3N<4> F;
-  for (int r = 0; r < 3; ++r)
-    for (int i = 0; i < 4; ++i) F(r, i) = k.f[r][i][j];
-  const Vec3 uj(u[0][j], u[1][j], u[2][j]);
-  Vec3 w;
-  VecN<4> x;
-  bool fallback = false;
-  if (internal::SolveSymmetric3Inline(A, uj, &w)) {
-    x.noalias() = F.transpose() * w;
-  } else {
-    x = PseudoInverseRates<4>(F, uj), fallback = true;
-  }
-  if (!internal::AllFinite(x)) x = PseudoInverseRates<4>(F, uj), fallback = true;
-  for (int i = 0; i < 4; ++i) rates[i] = x[i];
-  return fallback;
-}
-
-// γ̇ = Fᵀ(FFᵀ)⁻¹u (PinvRule): SmallCholesky<3> from A's lower triangle, accepted if every pivot is
-// positive and finite and min/max ≥ 1e-14, its solve and Fᵀw; other lanes go to ScalarPinvLane.
-// Returns the lanes that used the fallback (all bits set).
-CMGLAB_BATCH_INLINE Mask PinvRates(const KinematicsLanes& k, const V4d u[3], V4d rates[4]) {
-  const V4d* a = k.a;
+// x = A⁻¹b by SolveSymmetric3's fast path (SmallCholesky<3> from A's lower triangle, accepted if
+// every pivot is positive and finite and min/max ≥ 1e-14, then its solve): the lanes where it was
+// accepted and x is finite; the other lanes take the scalar law (ScalarRates).
+CMGLAB_BATCH_INLINE Mask Solve3(const V4d a[9], const V4d b[3], V4d x[3]) {
   const V4d d0 = a[0], inv0 = 1.0 / d0, l10 = a[1] * inv0, l20 = a[2] * inv0;
   const V4d w0 = l10 * d0, d1 = a[4] - l10 * w0, inv1 = 1.0 / d1;
   const V4d l21 = (a[5] - l20 * w0) * inv1;
   const V4d v0 = l20 * d0, v1 = l21 * d1, d2 = (a[8] - l20 * v0) - l21 * v1, inv2 = 1.0 / d2;
   Mask ok = (d0 > 0.0) & (d0 < kInf) & (d1 > 0.0) & (d1 < kInf) & (d2 > 0.0) & (d2 < kInf);
   ok &= Min(Min(d0, d1), d2) >= 1e-14 * Max(Max(d0, d1), d2);
-  alignas(32) V4d x[3] = {u[0], u[1], u[2]};
+  x[0] = b[0], x[1] = b[1], x[2] = b[2];
   x[1] -= l10 * x[0];
   x[2] -= l20 * x[0];
   x[2] -= l21 * x[1];
@@ -226,148 +53,150 @@ CMGLAB_BATCH_INLINE Mask PinvRates(const KinematicsLanes& k, const V4d u[3], V4d
   x[0] *= inv0;
   x[0] -= l10 * x[1];
   x[0] -= l20 * x[2];
-  ok &= Finite<3>(x);
-  for (int i = 0; i < 4; ++i) rates[i] = (k.f[0][i] * x[0] + k.f[1][i] * x[1]) + k.f[2][i] * x[2];
-  ok &= Finite<4>(rates);
+  return ok & Finite<3>(x);
+}
+
+// Eigen's 3×4 · 4 product F x: rows 0–1 ((p0 + p1) + p2) + p3, row 2 (p0 + p1) + (p2 + p3).
+CMGLAB_BATCH_INLINE void FTimes(const V4d (&f)[3][4], const V4d x[4], V4d out[3]) {
+  for (int r = 0; r < 3; ++r) {
+    const V4d p0 = f[r][0] * x[0], p1 = f[r][1] * x[1], p2 = f[r][2] * x[2], p3 = f[r][3] * x[3];
+    out[r] = r < 2 ? ((p0 + p1) + p2) + p3 : (p0 + p1) + (p2 + p3);
+  }
+}
+
+// Eigen's Fᵀw (4×3 · 3): (F0i w0 + F1i w1) + F2i w2.
+CMGLAB_BATCH_INLINE void FTransposeTimes(const V4d (&f)[3][4], const V4d w[3], V4d out[4]) {
+  for (int i = 0; i < 4; ++i) out[i] = (f[0][i] * w[0] + f[1][i] * w[1]) + f[2][i] * w[2];
+}
+
+// The scalar law of one lane, as RuleLaw and the base compute it (the rule, then the check of
+// the rates): for the lanes that leave the common path. Returns whether the SVD fallback was used.
+[[gnu::noinline]] bool ScalarRates(const LawLanes& law, const KinematicsLanes& k, const V4d u[3],
+                                   int j, double rates[4]) {
+  const Mat3 A = LaneA(k, j);
+  Mat3N<4> F, H;
+  for (int r = 0; r < 3; ++r)
+    for (int i = 0; i < 4; ++i) F(r, i) = k.f[r][i][j], H(r, i) = k.h[r][i][j];
+  const Vec3 uj(u[0][j], u[1][j], u[2][j]);
+  const LawOptions& o = law.options;
+  Vec3 w;
+  VecN<4> x;
+  bool solved = false;
+  switch (law.kind) {
+    case LawKind::kPinv:
+      solved = internal::SolveSymmetric3Inline(A, uj, &w);
+      if (solved) x.noalias() = F.transpose() * w;
+      break;
+    case LawKind::kSr: {  // SrRule<false>
+      const double lambda = o.lambda0 * std::exp(-o.mu * A.determinant());
+      solved = internal::SolveSymmetric3(A + lambda * Mat3::Identity(), uj, &w);
+      if (solved) x.noalias() = F.transpose() * w;
+      break;
+    }
+    case LawKind::kLg: {  // LgRule: ∇m = −2∇V5 from the lane's own index evaluation
+      IndexWorkspace<4> ws;
+      ws.kin.F = F, ws.kin.H = H, ws.kin.A = A;
+      IndexResult<4> ir;
+      EvaluateIndexOnKinematics<4>(IndexId::kV5, {}, Order::kGradient, &ws, &ir);
+      const VecN<4> grad = -2.0 * ir.gradient;
+      const Vec3 rhs = uj - o.lg_gain * (F * grad);
+      solved = internal::SolveSymmetric3(A, rhs, &w);
+      if (solved) {
+        x.noalias() = F.transpose() * w;
+        x.noalias() += o.lg_gain * grad;
+      }
+      break;
+    }
+  }
+  bool fallback = !solved;
+  if (!solved) x = PseudoInverseRates<4>(F, uj);
+  if (!internal::AllFinite(x)) x = PseudoInverseRates<4>(F, uj), fallback = true;
+  for (int i = 0; i < 4; ++i) rates[i] = x[i];
+  return fallback;
+}
+
+// ∇V5 = (f_iᵀ adj(A) h_i)_i as ComputeDeterminantData and the V5 kernel compute it: adj A from
+// A's entries, then adj·H by Eigen's 3×3 · 3×4 orders (rows 0–1 (p0 + p1) + p2, row 2
+// p0 + (p1 + p2)) and the diagonal of Fᵀ(adj H) in the order (q0 + q1) + q2 (lanes4.hpp).
+CMGLAB_BATCH_INLINE void DetGradient(const KinematicsLanes& k, V4d grad[4]) {
+  const V4d* A = k.a;  // A(r, c) = A[r + 3c]
+  alignas(32) V4d adj[9];
+  adj[0] = A[4] * A[8] - A[7] * A[7];
+  adj[3] = A[6] * A[7] - A[3] * A[8];
+  adj[6] = A[3] * A[7] - A[6] * A[4];
+  adj[4] = A[0] * A[8] - A[6] * A[6];
+  adj[7] = A[3] * A[6] - A[0] * A[7];
+  adj[8] = A[0] * A[4] - A[3] * A[3];
+  adj[1] = adj[3], adj[2] = adj[6], adj[5] = adj[7];
+  for (int i = 0; i < 4; ++i) {
+    alignas(32) V4d ah[3];
+    for (int r = 0; r < 3; ++r) {
+      const V4d p0 = adj[r] * k.h[0][i], p1 = adj[r + 3] * k.h[1][i], p2 = adj[r + 6] * k.h[2][i];
+      ah[r] = r < 2 ? (p0 + p1) + p2 : p0 + (p1 + p2);
+    }
+    grad[i] = (k.f[0][i] * ah[0] + k.f[1][i] * ah[1]) + k.f[2][i] * ah[2];
+  }
+}
+
+// The law's rates for the four lanes; returns the lanes that used the SVD fallback.
+template <LawKind kKind>
+CMGLAB_BATCH_INLINE Mask Rates(const LawLanes& law, const KinematicsLanes& k, const V4d u[3],
+                               V4d rates[4]) {
+  const LawOptions& o = law.options;
+  alignas(32) V4d w[3];
+  Mask ok;
+  if constexpr (kKind == LawKind::kPinv) {
+    ok = Solve3(k.a, u, w);  // PinvRule
+    FTransposeTimes(k.f, w, rates);
+  } else if constexpr (kKind == LawKind::kSr) {
+    // SrRule<false>: λ = λ0 exp(−μ det A) (Eigen's 3×3 determinant), A + λI (+ λ·0 off the
+    // diagonal, as Eigen adds λE).
+    const V4d* a = k.a;
+    const V4d det = (a[0] * (a[4] * a[8] - a[7] * a[5]) - a[3] * (a[1] * a[8] - a[7] * a[2])) +
+                    a[6] * (a[1] * a[5] - a[4] * a[2]);
+    const V4d e = -o.mu * det;
+    alignas(32) V4d lambda;
+    for (int j = 0; j < 4; ++j) lambda[j] = o.lambda0 * std::exp(e[j]);
+    const V4d off = lambda * 0.0;
+    alignas(32) V4d shifted[9];
+    for (int m = 0; m < 9; ++m) shifted[m] = a[m] + (m % 4 == 0 ? lambda : off);
+    ok = Solve3(shifted, u, w);
+    FTransposeTimes(k.f, w, rates);
+  } else {
+    // LgRule: ∇m = −2∇V5, A w = u − k F∇m, γ̇ = Fᵀw + k∇m.
+    alignas(32) V4d grad[4], fg[3], rhs[3];
+    DetGradient(k, grad);
+    for (int i = 0; i < 4; ++i) grad[i] = -2.0 * grad[i];
+    FTimes(k.f, grad, fg);
+    for (int r = 0; r < 3; ++r) rhs[r] = u[r] - o.lg_gain * fg[r];
+    ok = Solve3(k.a, rhs, w);
+    FTransposeTimes(k.f, w, rates);
+    for (int i = 0; i < 4; ++i) rates[i] = rates[i] + o.lg_gain * grad[i];
+  }
+  ok &= Finite<4>(rates);  // the base's check
   Mask fallback = {0, 0, 0, 0};
   if (All(ok)) return fallback;
   for (int j = 0; j < 4; ++j) {
     if (ok[j]) continue;
     double r[4];
-    fallback[j] = ScalarPinvLane(k, u, j, r) ? -1 : 0;
+    fallback[j] = ScalarRates(law, k, u, j, r) ? -1 : 0;
     for (int i = 0; i < 4; ++i) rates[i][j] = r[i];
   }
   return fallback;
 }
 
-// if (a < b) swap(a, b), lane by lane.
-CMGLAB_BATCH_INLINE void Order(V4d* a, V4d* b) {
-  const Mask swap = *a < *b;
-  const V4d x = *a;
-  *a = Select(swap, *b, x);
-  *b = Select(swap, x, *b);
-}
-
-[[gnu::noinline]] Vec3 ScalarEigenvalues(const KinematicsLanes& k, int j) {
-  return SymmetricEigenvalues3(LaneA(k, j));
-}
-
-// SymmetricEigenvalues3(A) per lane, its deflated-quadratic path; a lane that needs another path
-// (A nearly isotropic or not finite, a nearly repeated pair) is computed by the scalar function.
-CMGLAB_BATCH_INLINE void Eigenvalues(const KinematicsLanes& k, V4d lambda[3]) {
-  const V4d* a = k.a;
-  const V4d q = ((a[0] + a[4]) + a[8]) / 3;
-  const V4d b00 = a[0] - q, b11 = a[4] - q, b22 = a[8] - q, b01 = a[3], b02 = a[6], b12 = a[7];
-  const V4d p2 =
-      (((b00 * b00 + b11 * b11) + b22 * b22) + 2 * ((b01 * b01 + b02 * b02) + b12 * b12)) / 6;
-  Mask ok = p2 >= std::numeric_limits<double>::min();
-  const V4d p = Sqrt(Select(ok, p2, Splat(1.0))), ip = 1 / p;
-  const V4d c00 = b00 * ip, c11 = b11 * ip, c22 = b22 * ip, c01 = b01 * ip, c02 = b02 * ip,
-            c12 = b12 * ip;
-  const V4d half_det = 0.5 * ((c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02)) +
-                              c02 * (c01 * c12 - c11 * c02));
-  const V4d w = 1 - Min(Abs(half_det), Splat(1.0)), w2 = w * w;
-  V4d u =
-      w * ((0.22226584581363829 + 0.032372097193280575 * w) +
-           w2 * ((0.010814385885545666 - 0.0012848300346805243 * w) + 0.0037788047965563076 * w2));
-  const V4d g = u * (9 + u * (u - 6)) - 2 * w, g1 = 3 * (u - 1) * (u - 3), g2 = 6 * u - 12;
-  u -= 2 * g * g1 / (2 * g1 * g1 - g * g2);
-  const V4d t = 2 - u, s = Sqrt(Max(3 * u * (4 - u), Splat(0.0)));
-  ok &= s >= 0.1;  // SymmetricEigenvalues3's kPairSeparation
-  const V4d sign = Select(half_det >= 0, Splat(1.0), Splat(-1.0));
-  alignas(32) V4d val[3] = {sign * t, sign * 0.5 * (s - t), -sign * 0.5 * (t + s)};
-  Order(&val[0], &val[1]), Order(&val[1], &val[2]), Order(&val[0], &val[1]);
-  for (int e = 0; e < 3; ++e) lambda[e] = q + p * val[e];
-  if (All(ok)) return;
-  for (int j = 0; j < 4; ++j) {
-    if (ok[j]) continue;
-    const Vec3 l = ScalarEigenvalues(k, j);
-    for (int e = 0; e < 3; ++e) lambda[e][j] = l[e];
-  }
-}
-
-// ComputeConditioning: σ3 and κ = σ1/σ3 (+∞ at σ3 = 0) from the eigenvalues and ‖A‖.
-CMGLAB_BATCH_INLINE void Conditioning(const KinematicsLanes& k, V4d* sigma3, V4d* kappa) {
-  alignas(32) V4d lambda[3];
-  Eigenvalues(k, lambda);
-  // Eigen's Matrix3d::norm(): (((q0 + q2) + (q4 + q6)) + ((q1 + q3) + (q5 + q7))) + q8.
-  alignas(32) V4d sq[9];
-  for (int e = 0; e < 9; ++e) sq[e] = k.a[e] * k.a[e];
-  const V4d norm =
-      Sqrt((((sq[0] + sq[2]) + (sq[4] + sq[6])) + ((sq[1] + sq[3]) + (sq[5] + sq[7]))) + sq[8]);
-  const V4d tol = 16 * std::numeric_limits<double>::epsilon() * norm;
-  const V4d s0 = Select(lambda[0] > tol, Sqrt(lambda[0]), Splat(0.0));
-  *sigma3 = Select(lambda[2] > tol, Sqrt(lambda[2]), Splat(0.0));
-  *kappa = Select(*sigma3 > 0, s0 / Select(*sigma3 > 0, *sigma3, Splat(1.0)), Splat(kInf));
-}
-
-// RunLoop's statistics, lane by lane (TorqueRunStats; counters as lane masks subtracted).
-struct alignas(32) StatsLanes {
-  V4d sum_sq = Splat(0), sum_cond = Splat(0), max_err = Splat(0), max_cond = Splat(0);
-  V4d max_rate = Splat(0), min_sigma3 = Splat(kInf);
-  Mask finite = {0, 0, 0, 0}, nonfinite = {0, 0, 0, 0}, fallback = {0, 0, 0, 0};
-  Mask singular = {0, 0, 0, 0}, excess = {0, 0, 0, 0}, episodes = {0, 0, 0, 0};
-  Mask ill = {0, 0, 0, 0}, favourable = {0, 0, 0, 0}, in_episode = {0, 0, 0, 0};
-
-  CMGLAB_BATCH_INLINE void Add(const TorqueRunOptions& o, const V4d& err, const V4d& cond,
-                               const V4d rates[4], const V4d& sigma3, const Mask& fell_back) {
-    sum_sq += err * err;
-    max_err = Max(max_err, err);
-    const Mask is_finite = cond < kInf;  // κ ≥ 0: std::isfinite
-    max_cond = Select(is_finite, Max(max_cond, cond), max_cond);
-    sum_cond = Select(is_finite, sum_cond + cond, sum_cond);
-    finite -= is_finite;
-    nonfinite -= ~is_finite;
-    // Eigen's norm of a Vector4d: (r0² + r2²) + (r1² + r3²).
-    const V4d rn = Sqrt((rates[0] * rates[0] + rates[2] * rates[2]) +
-                        (rates[1] * rates[1] + rates[3] * rates[3]));
-    max_rate = Max(max_rate, rn);
-    min_sigma3 = Min(min_sigma3, sigma3);
-    fallback -= fell_back;
-    singular -= sigma3 == 0.0;
-    const Mask x = err > o.error_threshold;
-    excess -= x;
-    episodes -= x & ~in_episode;
-    ill -= x & (cond > o.ill_conditioned);
-    in_episode = x;
-    favourable -= cond < o.favourable_condition;
-  }
-
-  void Finish(long steps, const V4d g[4], double seconds, TorqueRunStats* out) const {
-    for (int j = 0; j < 4; ++j) {
-      TorqueRunStats& s = out[j];
-      s = TorqueRunStats{};
-      s.steps = steps;
-      s.max_torque_error = max_err[j];
-      s.rms_torque_error = steps ? std::sqrt(sum_sq[j] / steps) : 0;
-      s.max_condition_number = max_cond[j];
-      s.mean_condition_number = finite[j] ? sum_cond[j] / finite[j] : 0;
-      s.max_rate_norm = max_rate[j];
-      s.min_sigma3 = min_sigma3[j];
-      s.max_index_value = 0;  // no reported index (HasTorqueBatchKernel)
-      s.fallback_steps = fallback[j];
-      s.singular_steps = singular[j];
-      s.nonfinite_steps = nonfinite[j];
-      s.excess_error_steps = excess[j];
-      s.excess_error_episodes = episodes[j];
-      s.excess_error_ill_conditioned_steps = ill[j];
-      s.fraction_favourable = steps ? double(favourable[j]) / steps : 0;
-      s.final_gamma = Eigen::VectorXd(4);
-      for (int i = 0; i < 4; ++i) s.final_gamma[i] = g[i][j];
-      s.seconds = seconds;
-    }
-  }
-};
-
 struct Batch {
+  const LawLanes* law;
   const ArrayModel<4>* model;
   const VecN<4>* gamma0;
   const TorqueProfile* const* torque;
   const TorqueRunOptions* run;
 };
 
-// RunLoop for pinv, four lanes. False if a lane left what the batch reproduces.
-CMGLAB_BATCH_INLINE bool RunPinv(const Batch& b, TorqueRunStats* out) {
+// RunLoop for one law, four lanes. False if a lane left what the batch reproduces.
+template <LawKind kKind>
+CMGLAB_BATCH_INLINE bool RunLanes(const Batch& b, TorqueRunStats* out) {
+  constexpr bool kWithH = kKind == LawKind::kLg;
   const TorqueRunOptions& o = *b.run;
   const long steps = std::lround(o.duration / o.dt);
   SequenceLanes command;
@@ -376,7 +205,7 @@ CMGLAB_BATCH_INLINE bool RunPinv(const Batch& b, TorqueRunStats* out) {
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) g[i][j] = b.gamma0[j][i];
   KinematicsLanes kin;
-  if (!ComputeKinematics(*b.model, g, &kin)) return false;
+  if (!ComputeKinematics<kWithH>(*b.model, g, &kin)) return false;
   StatsLanes stats;
   const auto start = std::chrono::steady_clock::now();
   for (long k = 0; k < steps; ++k) {
@@ -384,19 +213,14 @@ CMGLAB_BATCH_INLINE bool RunPinv(const Batch& b, TorqueRunStats* out) {
     command.Evaluate(k, u);
     if (!All(Finite<3>(u))) return false;  // the scalar law throws
     alignas(32) V4d rates[4], sigma3, kappa;
-    const Mask fell_back = PinvRates(kin, u, rates);
+    const Mask fell_back = Rates<kKind>(*b.law, kin, u, rates);
     Conditioning(kin, &sigma3, &kappa);
     for (int i = 0; i < 4; ++i) g[i] += o.dt * rates[i];
-    if (!ComputeKinematics(*b.model, g, &kin)) return false;
-    // ‖F(γ_{k+1}) γ̇ − u‖: Eigen's 3×4 · 4 product (rows 0–1 in sequence, row 2 in pairs), then
-    // the 3-norm (e0² + e1²) + e2².
+    if (!ComputeKinematics<kWithH>(*b.model, g, &kin)) return false;
+    // ‖F(γ_{k+1}) γ̇ − u‖: Eigen's product, then the 3-norm (e0² + e1²) + e2².
     alignas(32) V4d e[3];
-    for (int r = 0; r < 3; ++r) {
-      const auto& f = kin.f[r];
-      const V4d p0 = f[0] * rates[0], p1 = f[1] * rates[1], p2 = f[2] * rates[2],
-                p3 = f[3] * rates[3];
-      e[r] = (r < 2 ? ((p0 + p1) + p2) + p3 : (p0 + p1) + (p2 + p3)) - u[r];
-    }
+    FTimes(kin.f, rates, e);
+    for (int r = 0; r < 3; ++r) e[r] = e[r] - u[r];
     const V4d err = Sqrt((e[0] * e[0] + e[1] * e[1]) + e[2] * e[2]);
     stats.Add(o, err, kappa, rates, sigma3, fell_back);
   }
@@ -406,14 +230,26 @@ CMGLAB_BATCH_INLINE bool RunPinv(const Batch& b, TorqueRunStats* out) {
   return true;
 }
 
-bool RunPinvBaseline(const Batch& b, TorqueRunStats* out) { return RunPinv(b, out); }
+CMGLAB_BATCH_INLINE bool Run(const Batch& b, TorqueRunStats* out) {
+  switch (b.law->kind) {
+    case LawKind::kPinv:
+      return RunLanes<LawKind::kPinv>(b, out);
+    case LawKind::kSr:
+      return RunLanes<LawKind::kSr>(b, out);
+    case LawKind::kLg:
+      return RunLanes<LawKind::kLg>(b, out);
+  }
+  return false;
+}
+
+bool RunBaseline(const Batch& b, TorqueRunStats* out) { return Run(b, out); }
 
 #if defined(__x86_64__) && (defined(__GNUC__) || defined(__clang__))
-__attribute__((target("avx2"))) bool RunPinvAvx2(const Batch& b, TorqueRunStats* out) {
-  return RunPinv(b, out);
+__attribute__((target("avx2"))) bool RunAvx2(const Batch& b, TorqueRunStats* out) {
+  return Run(b, out);
 }
 #else
-bool RunPinvAvx2(const Batch& b, TorqueRunStats* out) { return RunPinv(b, out); }
+bool RunAvx2(const Batch& b, TorqueRunStats* out) { return Run(b, out); }
 #endif
 
 #undef CMGLAB_BATCH_INLINE
@@ -430,9 +266,13 @@ bool RunVariant(bool avx2, const LawOptions& law, const ArrayModel<4>& model, co
   if (!HasTorqueBatchKernel(law, run, &why))
     throw std::invalid_argument("batched torque generation: " + why);
   if (avx2 && !HasAvx2()) throw std::invalid_argument("batched torque generation: no AVX2");
-  const Batch b{&model, gamma0, torque, &run};
+  const LawLanes lanes{law.law == "pinv" ? LawKind::kPinv
+                       : law.law == "sr" ? LawKind::kSr
+                                         : LawKind::kLg,
+                       law};
+  const Batch b{&lanes, &model, gamma0, torque, &run};
   TorqueRunStats out[kTorqueBatchLanes];
-  if (!(avx2 ? RunPinvAvx2(b, out) : RunPinvBaseline(b, out))) return false;
+  if (!(avx2 ? RunAvx2(b, out) : RunBaseline(b, out))) return false;
   for (int j = 0; j < kTorqueBatchLanes; ++j) stats[j] = std::move(out[j]);
   return true;
 }
@@ -443,7 +283,8 @@ bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run, st
     if (why) *why = reason;
     return false;
   };
-  if (law.law != "pinv") return no("only pinv has a batched kernel");
+  if (law.law != "pinv" && law.law != "sr" && law.law != "lg")
+    return no("only pinv, sr and lg have a batched kernel");
   if (law.backend != "analytic") return no("a solver back-end");
   if (law.rate_limit != 0) return no("a rate limit");
   if (run.record) return no("recording");

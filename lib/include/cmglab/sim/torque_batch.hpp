@@ -29,10 +29,10 @@ namespace cmglab {
 
 inline constexpr int kTorqueBatchLanes = 4;
 
-// Whether a batched kernel steps this law with these options (else "" is returned in *why with
-// the reason). Today: pinv with the analytic back-end, no rate limit, no recording, no reported
-// index and no encounter classification (the Monte Carlo's settings), and a profile of sinusoids
-// whose four lanes share their shape (checked by RunTorqueGenerationBatch4).
+// Whether a batched kernel steps this law with these options (else false, the reason in *why).
+// Today: pinv, sr and lg with the analytic back-end, no rate limit, no recording, no reported
+// index and no encounter classification (the Monte Carlo's settings); the four profiles must be
+// sinusoids of one shape (checked by RunTorqueGenerationBatch4).
 bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run,
                           std::string* why = nullptr);
 
