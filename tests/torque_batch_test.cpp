@@ -14,6 +14,7 @@
 #include <random>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "cmglab/array.hpp"
@@ -127,10 +128,19 @@ std::vector<bool> Variants() {
 TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
   const ArrayModel<4> model(MakePyramid(4, kDefaultSkew));
   const Runs runs = EightRuns();
-  for (const char* name : {"pinv", "sr", "lg"}) {
+  LawOptions lee_v3, lee_v3_limited;
+  lee_v3.law = lee_v3_limited.law = "lee";
+  lee_v3.index = lee_v3_limited.index = IndexId::kV3;
+  lee_v3_limited.limiter_threshold = 0.1;
+  std::vector<std::pair<std::string, LawOptions>> laws = {{"lee-V3", lee_v3},
+                                                          {"lee-V3-th0.1", lee_v3_limited}};
+  for (const char* law : {"pinv", "sr", "lg"}) {
     LawOptions o;
-    o.law = name;
-    long fallbacks = 0;
+    o.law = law;
+    laws.push_back({law, o});
+  }
+  for (const auto& [name, o] : laws) {
+    long fallbacks = 0, limited = 0;
     for (bool recurrence : {true, false}) {
       const TorqueRunOptions run = MonteCarloRun(1.5, recurrence);
       ASSERT_TRUE(HasTorqueBatchKernel(o, run)) << name;
@@ -151,12 +161,16 @@ TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
           }
         }
       }
-      for (const TorqueRunStats& s : scalar) fallbacks += s.fallback_steps;
+      for (const TorqueRunStats& s : scalar)
+        fallbacks += s.fallback_steps, limited += s.limited_steps;
     }
-    // pinv and lg fall back at the singular start (sr's λ keeps its matrix regular): the
-    // comparison above covers the lanes that leave the common path.
-    if (std::string(name) != "sr") {
+    // pinv, lg and lee fall back at the singular start (sr's λ keeps its matrix regular), and the
+    // limiter acts: the comparison above covers the lanes that leave the common path.
+    if (name != "sr") {
       EXPECT_GT(fallbacks, 0) << name;
+    }
+    if (name == "lee-V3-th0.1") {
+      EXPECT_GT(limited, 0) << name;
     }
   }
 }
@@ -194,8 +208,21 @@ TEST(TorqueBatch, WhatTheKernelDoesNotReproduceIsRefused) {
   EXPECT_TRUE(HasTorqueBatchKernel(o, run, &why)) << why;
   LawOptions lee = o;
   lee.law = "lee";
+  lee.index = IndexId::kV1;
   EXPECT_FALSE(HasTorqueBatchKernel(lee, run, &why));
-  EXPECT_NE(why.find("pinv"), std::string::npos) << why;
+  EXPECT_NE(why.find("lee-V3"), std::string::npos) << why;
+  LawOptions weighted = lee;
+  weighted.index = IndexId::kV3;
+  EXPECT_TRUE(HasTorqueBatchKernel(weighted, run));
+  weighted.W = Eigen::MatrixXd::Identity(4, 4);
+  EXPECT_FALSE(HasTorqueBatchKernel(weighted, run));
+  LawOptions floored = lee;
+  floored.index = IndexId::kV3;
+  floored.b_eigenvalue_floor = true;
+  EXPECT_FALSE(HasTorqueBatchKernel(floored, run));
+  LawOptions dsea = o;
+  dsea.law = "dsea";
+  EXPECT_FALSE(HasTorqueBatchKernel(dsea, run));
   LawOptions limited = o;
   limited.rate_limit = 1.0;
   EXPECT_FALSE(HasTorqueBatchKernel(limited, run));

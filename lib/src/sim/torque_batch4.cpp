@@ -1,4 +1,4 @@
-// Batched torque generation (torque_batch.hpp): four runs of pinv, sr or lg stepped together, one
+// Batched torque generation (torque_batch.hpp): four runs of pinv, sr, lg or lee-V3 stepped together, one
 // per lane.
 //
 // Layout (structure of arrays): every per-run scalar of RunLoop (torque_simulation.cpp) is a
@@ -25,17 +25,18 @@ namespace {
 
 using namespace internal::batch;
 
-// The laws with a batched step (HasTorqueBatchKernel), and what each reads of LawOptions.
-enum class LawKind { kPinv, kSr, kLg };
+// The laws with a batched step (HasTorqueBatchKernel).
+enum class LawKind { kPinv, kSr, kLg, kLeeV3 };
 
 struct LawLanes {
   LawKind kind;
   LawOptions options;
+  std::unique_ptr<SteeringLaw<4>> scalar;  // the same law, for the lanes off the common path
 };
 
 // x = A⁻¹b by SolveSymmetric3's fast path (SmallCholesky<3> from A's lower triangle, accepted if
 // every pivot is positive and finite and min/max ≥ 1e-14, then its solve): the lanes where it was
-// accepted and x is finite; the other lanes take the scalar law (ScalarRates).
+// accepted and x is finite; the other lanes take the scalar law (ScalarLane).
 CMGLAB_BATCH_INLINE Mask Solve3(const V4d a[9], const V4d b[3], V4d x[3]) {
   const V4d d0 = a[0], inv0 = 1.0 / d0, l10 = a[1] * inv0, l20 = a[2] * inv0;
   const V4d w0 = l10 * d0, d1 = a[4] - l10 * w0, inv1 = 1.0 / d1;
@@ -69,58 +70,28 @@ CMGLAB_BATCH_INLINE void FTransposeTimes(const V4d (&f)[3][4], const V4d w[3], V
   for (int i = 0; i < 4; ++i) out[i] = (f[0][i] * w[0] + f[1][i] * w[1]) + f[2][i] * w[2];
 }
 
-// The scalar law of one lane, as RuleLaw and the base compute it (the rule, then the check of
-// the rates): for the lanes that leave the common path. Returns whether the SVD fallback was used.
-[[gnu::noinline]] bool ScalarRates(const LawLanes& law, const KinematicsLanes& k, const V4d u[3],
-                                   int j, double rates[4]) {
-  const Mat3 A = LaneA(k, j);
-  Mat3N<4> F, H;
+// Lane j's step by the scalar law itself (SteeringLaw::ComputeOnKinematics on the lane's F, H, A),
+// for a lane that leaves the common path: a rejected factorisation, a non-finite intermediate or
+// the pseudo-inverse fallback.
+[[gnu::noinline]] void ScalarLane(const LawLanes& law, const KinematicsLanes& k, const V4d u[3],
+                                  double t, int j, StepLanes* st) {
+  SteerWorkspace<4> ws;
+  ws.report_index = false;
   for (int r = 0; r < 3; ++r)
-    for (int i = 0; i < 4; ++i) F(r, i) = k.f[r][i][j], H(r, i) = k.h[r][i][j];
-  const Vec3 uj(u[0][j], u[1][j], u[2][j]);
-  const LawOptions& o = law.options;
-  Vec3 w;
-  VecN<4> x;
-  bool solved = false;
-  switch (law.kind) {
-    case LawKind::kPinv:
-      solved = internal::SolveSymmetric3Inline(A, uj, &w);
-      if (solved) x.noalias() = F.transpose() * w;
-      break;
-    case LawKind::kSr: {  // SrRule<false>
-      const double lambda = o.lambda0 * std::exp(-o.mu * A.determinant());
-      solved = internal::SolveSymmetric3(A + lambda * Mat3::Identity(), uj, &w);
-      if (solved) x.noalias() = F.transpose() * w;
-      break;
-    }
-    case LawKind::kLg: {  // LgRule: ∇m = −2∇V5 from the lane's own index evaluation
-      IndexWorkspace<4> ws;
-      ws.kin.F = F, ws.kin.H = H, ws.kin.A = A;
-      IndexResult<4> ir;
-      EvaluateIndexOnKinematics<4>(IndexId::kV5, {}, Order::kGradient, &ws, &ir);
-      const VecN<4> grad = -2.0 * ir.gradient;
-      const Vec3 rhs = uj - o.lg_gain * (F * grad);
-      solved = internal::SolveSymmetric3(A, rhs, &w);
-      if (solved) {
-        x.noalias() = F.transpose() * w;
-        x.noalias() += o.lg_gain * grad;
-      }
-      break;
-    }
-  }
-  bool fallback = !solved;
-  if (!solved) x = PseudoInverseRates<4>(F, uj);
-  if (!internal::AllFinite(x)) x = PseudoInverseRates<4>(F, uj), fallback = true;
-  for (int i = 0; i < 4; ++i) rates[i] = x[i];
-  return fallback;
+    for (int i = 0; i < 4; ++i)
+      ws.index.kin.F(r, i) = k.f[r][i][j], ws.index.kin.H(r, i) = k.h[r][i][j];
+  ws.index.kin.A = LaneA(k, j);
+  SteerResult<4> out;
+  law.scalar->ComputeOnKinematics(Vec3(u[0][j], u[1][j], u[2][j]), t, &ws, &out);
+  for (int i = 0; i < 4; ++i) st->rates[i][j] = out.rates[i];
+  st->index_value[j] = out.index_value;
+  st->fallback[j] = out.diagnostics.fallback ? -1 : 0;
+  st->b_indefinite[j] = out.diagnostics.b_indefinite ? -1 : 0;
+  st->limited[j] = out.diagnostics.epsilon < 1.0 ? -1 : 0;
 }
 
-// ∇V5 = (f_iᵀ adj(A) h_i)_i as ComputeDeterminantData and the V5 kernel compute it: adj A from
-// A's entries, then adj·H by Eigen's 3×3 · 3×4 orders (rows 0–1 (p0 + p1) + p2, row 2
-// p0 + (p1 + p2)) and the diagonal of Fᵀ(adj H) in the order (q0 + q1) + q2 (lanes4.hpp).
-CMGLAB_BATCH_INLINE void DetGradient(const KinematicsLanes& k, V4d grad[4]) {
-  const V4d* A = k.a;  // A(r, c) = A[r + 3c]
-  alignas(32) V4d adj[9];
+// adj A and det A as ComputeDeterminantData forms them (A(r, c) = a[r + 3c]).
+CMGLAB_BATCH_INLINE void Adjugate(const V4d* A, V4d adj[9], V4d* det) {
   adj[0] = A[4] * A[8] - A[7] * A[7];
   adj[3] = A[6] * A[7] - A[3] * A[8];
   adj[6] = A[3] * A[7] - A[6] * A[4];
@@ -128,23 +99,130 @@ CMGLAB_BATCH_INLINE void DetGradient(const KinematicsLanes& k, V4d grad[4]) {
   adj[7] = A[3] * A[6] - A[0] * A[7];
   adj[8] = A[0] * A[4] - A[3] * A[3];
   adj[1] = adj[3], adj[2] = adj[6], adj[5] = adj[7];
-  for (int i = 0; i < 4; ++i) {
-    alignas(32) V4d ah[3];
-    for (int r = 0; r < 3; ++r) {
-      const V4d p0 = adj[r] * k.h[0][i], p1 = adj[r + 3] * k.h[1][i], p2 = adj[r + 6] * k.h[2][i];
-      ah[r] = r < 2 ? (p0 + p1) + p2 : p0 + (p1 + p2);
-    }
-    grad[i] = (k.f[0][i] * ah[0] + k.f[1][i] * ah[1]) + k.f[2][i] * ah[2];
-  }
+  *det = (A[0] * adj[0] + A[3] * adj[1]) + A[6] * adj[2];
 }
 
-// The law's rates for the four lanes; returns the lanes that used the SVD fallback.
+// Rows of adj·M for the columns of M (F or H): Eigen's 3×3 · 3×4 orders (rows 0–1 (p0 + p1) + p2,
+// row 2 p0 + (p1 + p2); lanes4.hpp Mat3Times). out[r][i] = (adj M)(r, i).
+CMGLAB_BATCH_INLINE void AdjTimes(const V4d adj[9], const V4d (&m)[3][4], V4d (&out)[3][4]) {
+  for (int i = 0; i < 4; ++i)
+    for (int r = 0; r < 3; ++r) {
+      const V4d p0 = adj[r] * m[0][i], p1 = adj[r + 3] * m[1][i], p2 = adj[r + 6] * m[2][i];
+      out[r][i] = r < 2 ? (p0 + p1) + p2 : p0 + (p1 + p2);
+    }
+}
+
+// (Lᵀ R)(i, j) = (L0i R0j + L1i R1j) + L2i R2j (lanes4.hpp ProductColumn).
+CMGLAB_BATCH_INLINE V4d Dot3(const V4d (&l)[3][4], const V4d (&r)[3][4], int i, int j) {
+  return (l[0][i] * r[0][j] + l[1][i] * r[1][j]) + l[2][i] * r[2][j];
+}
+
+// ∇V5 = (f_iᵀ adj(A) h_i)_i as ComputeDeterminantData and the V5 kernel compute it: the diagonal
+// of Fᵀ(adj H).
+CMGLAB_BATCH_INLINE void DetGradient(const KinematicsLanes& k, V4d grad[4]) {
+  alignas(32) V4d adj[9], det, ah[3][4];
+  Adjugate(k.a, adj, &det);
+  AdjTimes(adj, k.h, ah);
+  for (int i = 0; i < 4; ++i) grad[i] = Dot3(k.f, ah, i, i);
+}
+
+// V3 = −½ ln det A with its gradient and Hessian (EvalLogDet and its four-lane kernel, eq. 21
+// corrected), then eq. (7) as LeeRule computes it: B = cB̂ + I (W = I), SmallCholesky<4> with the
+// rows [Fᵀ n] solved together, M = FY, v = M⁻¹(u + ρFB⁻¹n), γ̇ = Yv − ρB⁻¹n. False in the lanes
+// that need the scalar law (B or M rejected, anything not finite).
+CMGLAB_BATCH_INLINE Mask LeeV3(const LawOptions& o, const KinematicsLanes& k, const V4d u[3],
+                               StepLanes* st) {
+  alignas(32) V4d adj[9], det, ah[3][4], af[3][4];
+  Adjugate(k.a, adj, &det);
+  // ‖A‖ (Eigen's order, as in Conditioning), det_tol = 16ε‖A‖³, det_floored = max(det, det_tol).
+  alignas(32) V4d sq[9];
+  for (int e = 0; e < 9; ++e) sq[e] = k.a[e] * k.a[e];
+  const V4d norm =
+      Sqrt((((sq[0] + sq[2]) + (sq[4] + sq[6])) + ((sq[1] + sq[3]) + (sq[5] + sq[7]))) + sq[8]);
+  const V4d tol = 16 * std::numeric_limits<double>::epsilon() * norm * norm * norm;
+  const V4d floored = Max(det, tol);
+  for (int j = 0; j < 4; ++j)
+    st->index_value[j] = det[j] <= tol[j] ? kInf : -0.5 * std::log(det[j]);
+  // ε = LimiterEpsilon(det, Th): 1 unless Th > 0 and det < Th, then max(det, 0)/Th; the scale is
+  // Th where ε < 1.
+  const double th = o.limiter_threshold;
+  const Mask below = th > 0 ? (det < th) : Mask{0, 0, 0, 0};
+  const V4d epsilon = Select(below, Max(det, Splat(0.0)) / (th > 0 ? th : 1.0), Splat(1.0));
+  st->limited = epsilon < 1.0;
+  const V4d denom = Select(st->limited, Splat(th), floored), d = Max(det, Splat(0.0));
+  AdjTimes(adj, k.h, ah);
+  AdjTimes(adj, k.f, af);
+  alignas(32) V4d fah[4][4], grad[4], b[4][4];  // fah[i][j] = (Fᵀ adj H)(i, j); b[i][j] = B(i, j)
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) fah[i][j] = Dot3(k.f, ah, i, j);
+  for (int i = 0; i < 4; ++i) grad[i] = fah[i][i] / denom;
+  const V4d s = denom * denom;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      const V4d faf = Dot3(k.f, af, i, j), hah = Dot3(k.h, ah, i, j);
+      V4d h = fah[i][j] * fah[j][i] + faf * hah;
+      if (i == j) h = h + d * (faf - hah);
+      b[i][j] = o.c * (h / s);
+      if (i == j) b[i][j] = b[i][j] + 1.0;
+    }
+  Mask ok = Finite<4>(grad);
+  for (int i = 0; i < 4; ++i) ok &= Finite<4>(b[i]);
+  // SmallCholesky<4>::Compute from B's lower triangle.
+  alignas(32) V4d l[4][4], dd[4], inv[4];
+  for (int j = 0; j < 4; ++j) {
+    alignas(32) V4d w[4];
+    V4d dj = b[j][j];
+    for (int m = 0; m < j; ++m) {
+      w[m] = l[j][m] * dd[m];
+      dj -= l[j][m] * w[m];
+    }
+    ok &= (dj > 0.0) & (dj < kInf);
+    dd[j] = dj, inv[j] = 1.0 / dj;
+    for (int i = j + 1; i < 4; ++i) {
+      V4d x = b[i][j];
+      for (int m = 0; m < j; ++m) x -= l[i][m] * w[m];
+      l[i][j] = x * inv[j];
+    }
+  }
+  // SolveRowsInPlace on the rows (f_iᵀ, n_i): y[i][0..2] = Y(i, ·), y[i][3] = (B⁻¹n)_i.
+  alignas(32) V4d y[4][4];
+  for (int i = 0; i < 4; ++i)
+    y[i][0] = k.f[0][i], y[i][1] = k.f[1][i], y[i][2] = k.f[2][i], y[i][3] = grad[i];
+  for (int i = 1; i < 4; ++i)
+    for (int m = 0; m < i; ++m)
+      for (int c = 0; c < 4; ++c) y[i][c] -= l[i][m] * y[m][c];
+  for (int i = 3; i >= 0; --i) {
+    for (int c = 0; c < 4; ++c) y[i][c] *= inv[i];
+    for (int m = i + 1; m < 4; ++m)
+      for (int c = 0; c < 4; ++c) y[i][c] -= l[m][i] * y[m][c];
+  }
+  // M = F Y (rows 0–1 in sequence, row 2 in pairs), rhs = u + ρ F B⁻¹n.
+  alignas(32) V4d mm[9], bn[4], fbn[3], rhs[3], v[3];
+  for (int c = 0; c < 3; ++c)
+    for (int r = 0; r < 3; ++r) {
+      const V4d p0 = k.f[r][0] * y[0][c], p1 = k.f[r][1] * y[1][c], p2 = k.f[r][2] * y[2][c],
+                p3 = k.f[r][3] * y[3][c];
+      mm[r + 3 * c] = r < 2 ? ((p0 + p1) + p2) + p3 : (p0 + p1) + (p2 + p3);
+    }
+  for (int i = 0; i < 4; ++i) bn[i] = y[i][3];
+  FTimes(k.f, bn, fbn);
+  for (int r = 0; r < 3; ++r) rhs[r] = u[r] + o.rho * fbn[r];
+  ok &= Solve3(mm, rhs, v);
+  for (int i = 0; i < 4; ++i)
+    st->rates[i] = ((y[i][0] * v[0] + y[i][1] * v[1]) + y[i][2] * v[2]) - o.rho * bn[i];
+  return ok;
+}
+
+// The law's step for the four lanes, lanes off the common path by ScalarLane.
 template <LawKind kKind>
-CMGLAB_BATCH_INLINE Mask Rates(const LawLanes& law, const KinematicsLanes& k, const V4d u[3],
-                               V4d rates[4]) {
+CMGLAB_BATCH_INLINE void Rates(const LawLanes& law, const KinematicsLanes& k, const V4d u[3],
+                               double t, StepLanes* st) {
   const LawOptions& o = law.options;
+  V4d* rates = st->rates;
   alignas(32) V4d w[3];
   Mask ok;
+  st->index_value = Splat(0.0);
+  st->fallback = st->b_indefinite = st->limited = Mask{0, 0, 0, 0};
   if constexpr (kKind == LawKind::kPinv) {
     ok = Solve3(k.a, u, w);  // PinvRule
     FTransposeTimes(k.f, w, rates);
@@ -162,7 +240,7 @@ CMGLAB_BATCH_INLINE Mask Rates(const LawLanes& law, const KinematicsLanes& k, co
     for (int m = 0; m < 9; ++m) shifted[m] = a[m] + (m % 4 == 0 ? lambda : off);
     ok = Solve3(shifted, u, w);
     FTransposeTimes(k.f, w, rates);
-  } else {
+  } else if constexpr (kKind == LawKind::kLg) {
     // LgRule: ∇m = −2∇V5, A w = u − k F∇m, γ̇ = Fᵀw + k∇m.
     alignas(32) V4d grad[4], fg[3], rhs[3];
     DetGradient(k, grad);
@@ -172,17 +250,13 @@ CMGLAB_BATCH_INLINE Mask Rates(const LawLanes& law, const KinematicsLanes& k, co
     ok = Solve3(k.a, rhs, w);
     FTransposeTimes(k.f, w, rates);
     for (int i = 0; i < 4; ++i) rates[i] = rates[i] + o.lg_gain * grad[i];
+  } else {
+    ok = LeeV3(o, k, u, st);
   }
   ok &= Finite<4>(rates);  // the base's check
-  Mask fallback = {0, 0, 0, 0};
-  if (All(ok)) return fallback;
-  for (int j = 0; j < 4; ++j) {
-    if (ok[j]) continue;
-    double r[4];
-    fallback[j] = ScalarRates(law, k, u, j, r) ? -1 : 0;
-    for (int i = 0; i < 4; ++i) rates[i][j] = r[i];
-  }
-  return fallback;
+  if (All(ok)) return;
+  for (int j = 0; j < 4; ++j)
+    if (!ok[j]) ScalarLane(law, k, u, t, j, st);
 }
 
 struct Batch {
@@ -196,7 +270,7 @@ struct Batch {
 // RunLoop for one law, four lanes. False if a lane left what the batch reproduces.
 template <LawKind kKind>
 CMGLAB_BATCH_INLINE bool RunLanes(const Batch& b, TorqueRunStats* out) {
-  constexpr bool kWithH = kKind == LawKind::kLg;
+  constexpr bool kWithH = kKind == LawKind::kLg || kKind == LawKind::kLeeV3;
   const TorqueRunOptions& o = *b.run;
   const long steps = std::lround(o.duration / o.dt);
   SequenceLanes command;
@@ -204,7 +278,7 @@ CMGLAB_BATCH_INLINE bool RunLanes(const Batch& b, TorqueRunStats* out) {
   alignas(32) V4d g[4];
   for (int i = 0; i < 4; ++i)
     for (int j = 0; j < 4; ++j) g[i][j] = b.gamma0[j][i];
-  KinematicsLanes kin;
+  KinematicsLanes kin{};
   if (!ComputeKinematics<kWithH>(*b.model, g, &kin)) return false;
   StatsLanes stats;
   const auto start = std::chrono::steady_clock::now();
@@ -212,8 +286,10 @@ CMGLAB_BATCH_INLINE bool RunLanes(const Batch& b, TorqueRunStats* out) {
     alignas(32) V4d u[3];
     command.Evaluate(k, u);
     if (!All(Finite<3>(u))) return false;  // the scalar law throws
-    alignas(32) V4d rates[4], sigma3, kappa;
-    const Mask fell_back = Rates<kKind>(*b.law, kin, u, rates);
+    StepLanes st;
+    alignas(32) V4d sigma3, kappa;
+    const V4d* rates = st.rates;
+    Rates<kKind>(*b.law, kin, u, k * o.dt, &st);
     Conditioning(kin, &sigma3, &kappa);
     for (int i = 0; i < 4; ++i) g[i] += o.dt * rates[i];
     if (!ComputeKinematics<kWithH>(*b.model, g, &kin)) return false;
@@ -222,7 +298,7 @@ CMGLAB_BATCH_INLINE bool RunLanes(const Batch& b, TorqueRunStats* out) {
     FTimes(kin.f, rates, e);
     for (int r = 0; r < 3; ++r) e[r] = e[r] - u[r];
     const V4d err = Sqrt((e[0] * e[0] + e[1] * e[1]) + e[2] * e[2]);
-    stats.Add(o, err, kappa, rates, sigma3, fell_back);
+    stats.Add(o, err, kappa, sigma3, st);
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -238,6 +314,8 @@ CMGLAB_BATCH_INLINE bool Run(const Batch& b, TorqueRunStats* out) {
       return RunLanes<LawKind::kSr>(b, out);
     case LawKind::kLg:
       return RunLanes<LawKind::kLg>(b, out);
+    case LawKind::kLeeV3:
+      return RunLanes<LawKind::kLeeV3>(b, out);
   }
   return false;
 }
@@ -254,6 +332,13 @@ bool RunAvx2(const Batch& b, TorqueRunStats* out) { return Run(b, out); }
 
 #undef CMGLAB_BATCH_INLINE
 
+LawKind KindOf(const LawOptions& law) {
+  if (law.law == "pinv") return LawKind::kPinv;
+  if (law.law == "sr") return LawKind::kSr;
+  if (law.law == "lg") return LawKind::kLg;
+  return LawKind::kLeeV3;
+}
+
 }  // namespace
 
 namespace torque_batch_detail {
@@ -266,10 +351,7 @@ bool RunVariant(bool avx2, const LawOptions& law, const ArrayModel<4>& model, co
   if (!HasTorqueBatchKernel(law, run, &why))
     throw std::invalid_argument("batched torque generation: " + why);
   if (avx2 && !HasAvx2()) throw std::invalid_argument("batched torque generation: no AVX2");
-  const LawLanes lanes{law.law == "pinv" ? LawKind::kPinv
-                       : law.law == "sr" ? LawKind::kSr
-                                         : LawKind::kLg,
-                       law};
+  const LawLanes lanes{KindOf(law), law, MakeSteeringLaw<4>(law)};
   const Batch b{&lanes, &model, gamma0, torque, &run};
   TorqueRunStats out[kTorqueBatchLanes];
   if (!(avx2 ? RunAvx2(b, out) : RunBaseline(b, out))) return false;
@@ -283,8 +365,13 @@ bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run, st
     if (why) *why = reason;
     return false;
   };
-  if (law.law != "pinv" && law.law != "sr" && law.law != "lg")
-    return no("only pinv, sr and lg have a batched kernel");
+  if (law.law != "pinv" && law.law != "sr" && law.law != "lg" && law.law != "lee")
+    return no("only pinv, sr, lg and lee-V3 have a batched kernel");
+  if (law.law == "lee") {
+    if (law.index != IndexId::kV3) return no("only lee-V3 has a batched kernel of lee");
+    if (law.W.size() > 0) return no("a weight matrix W");
+    if (law.b_eigenvalue_floor) return no("the eigenvalue floor");
+  }
   if (law.backend != "analytic") return no("a solver back-end");
   if (law.rate_limit != 0) return no("a rate limit");
   if (run.record) return no("recording");

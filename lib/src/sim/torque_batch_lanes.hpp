@@ -244,15 +244,25 @@ CMGLAB_BATCH_INLINE void Conditioning(const KinematicsLanes& k, V4d* sigma3, V4d
 }
 
 // RunLoop's statistics, lane by lane (TorqueRunStats; counters as lane masks subtracted).
+// One step of the law for four lanes: its rates and the diagnostics the statistics count.
+struct alignas(32) StepLanes {
+  alignas(32) V4d rates[4];
+  alignas(32) V4d index_value;           // SteerResult::index_value (0 for a law without an index)
+  Mask fallback, b_indefinite, limited;  // SteerDiagnostics: fallback, b_indefinite, epsilon < 1
+};
+
+// RunLoop's statistics, lane by lane (TorqueRunStats; counters as lane masks subtracted).
 struct alignas(32) StatsLanes {
   V4d sum_sq = Splat(0), sum_cond = Splat(0), max_err = Splat(0), max_cond = Splat(0);
-  V4d max_rate = Splat(0), min_sigma3 = Splat(kInf);
+  V4d max_rate = Splat(0), min_sigma3 = Splat(kInf), max_index = Splat(-kInf);
   Mask finite = {0, 0, 0, 0}, nonfinite = {0, 0, 0, 0}, fallback = {0, 0, 0, 0};
   Mask singular = {0, 0, 0, 0}, excess = {0, 0, 0, 0}, episodes = {0, 0, 0, 0};
   Mask ill = {0, 0, 0, 0}, favourable = {0, 0, 0, 0}, in_episode = {0, 0, 0, 0};
+  Mask b_indefinite = {0, 0, 0, 0}, limited = {0, 0, 0, 0};
 
   CMGLAB_BATCH_INLINE void Add(const TorqueRunOptions& o, const V4d& err, const V4d& cond,
-                               const V4d rates[4], const V4d& sigma3, const Mask& fell_back) {
+                               const V4d& sigma3, const StepLanes& st) {
+    const V4d* rates = st.rates;
     sum_sq += err * err;
     max_err = Max(max_err, err);
     const Mask is_finite = cond < kInf;  // κ ≥ 0: std::isfinite
@@ -260,12 +270,16 @@ struct alignas(32) StatsLanes {
     sum_cond = Select(is_finite, sum_cond + cond, sum_cond);
     finite -= is_finite;
     nonfinite -= ~is_finite;
+    const Mask index_finite = Abs(st.index_value) < kInf;
+    max_index = Select(index_finite, Max(max_index, st.index_value), max_index);
     // Eigen's norm of a Vector4d: (r0² + r2²) + (r1² + r3²).
     const V4d rn = Sqrt((rates[0] * rates[0] + rates[2] * rates[2]) +
                         (rates[1] * rates[1] + rates[3] * rates[3]));
     max_rate = Max(max_rate, rn);
     min_sigma3 = Min(min_sigma3, sigma3);
-    fallback -= fell_back;
+    fallback -= st.fallback;
+    b_indefinite -= st.b_indefinite;
+    limited -= st.limited;
     singular -= sigma3 == 0.0;
     const Mask x = err > o.error_threshold;
     excess -= x;
@@ -286,8 +300,10 @@ struct alignas(32) StatsLanes {
       s.mean_condition_number = finite[j] ? sum_cond[j] / finite[j] : 0;
       s.max_rate_norm = max_rate[j];
       s.min_sigma3 = min_sigma3[j];
-      s.max_index_value = 0;  // no reported index (HasTorqueBatchKernel)
+      s.max_index_value = std::isfinite(max_index[j]) ? max_index[j] : 0;
       s.fallback_steps = fallback[j];
+      s.b_indefinite_steps = b_indefinite[j];
+      s.limited_steps = limited[j];
       s.singular_steps = singular[j];
       s.nonfinite_steps = nonfinite[j];
       s.excess_error_steps = excess[j];
