@@ -205,6 +205,7 @@ MONTE_CARLO_BATCH_BENCHMARK(sr, Law("sr"));
 MONTE_CARLO_BATCH_BENCHMARK(lg, Law("lg"));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V3, Law("lee", IndexId::kV3));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V3_th0_1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1));
+MONTE_CARLO_BATCH_BENCHMARK(lee_V5, Law("lee", IndexId::kV5));
 
 }  // namespace
 

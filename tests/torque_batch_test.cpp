@@ -132,8 +132,13 @@ TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
   lee_v3.law = lee_v3_limited.law = "lee";
   lee_v3.index = lee_v3_limited.index = IndexId::kV3;
   lee_v3_limited.limiter_threshold = 0.1;
+  LawOptions lee_v5 = lee_v3, lee_v5_limited = lee_v3;
+  lee_v5.index = lee_v5_limited.index = IndexId::kV5;
+  lee_v5_limited.limiter_threshold = 0.1;
   std::vector<std::pair<std::string, LawOptions>> laws = {{"lee-V3", lee_v3},
-                                                          {"lee-V3-th0.1", lee_v3_limited}};
+                                                          {"lee-V3-th0.1", lee_v3_limited},
+                                                          {"lee-V5", lee_v5},
+                                                          {"lee-V5-th0.1", lee_v5_limited}};
   for (const char* law : {"pinv", "sr", "lg"}) {
     LawOptions o;
     o.law = law;
@@ -169,7 +174,7 @@ TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
     if (name != "sr") {
       EXPECT_GT(fallbacks, 0) << name;
     }
-    if (name == "lee-V3-th0.1") {
+    if (name.find("-th") != std::string::npos) {
       EXPECT_GT(limited, 0) << name;
     }
   }
@@ -210,7 +215,7 @@ TEST(TorqueBatch, WhatTheKernelDoesNotReproduceIsRefused) {
   lee.law = "lee";
   lee.index = IndexId::kV1;
   EXPECT_FALSE(HasTorqueBatchKernel(lee, run, &why));
-  EXPECT_NE(why.find("lee-V3"), std::string::npos) << why;
+  EXPECT_NE(why.find("lee-V3 and lee-V5"), std::string::npos) << why;
   LawOptions weighted = lee;
   weighted.index = IndexId::kV3;
   EXPECT_TRUE(HasTorqueBatchKernel(weighted, run));

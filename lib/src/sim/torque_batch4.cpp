@@ -1,5 +1,5 @@
-// Batched torque generation (torque_batch.hpp): four runs of pinv, sr, lg or lee-V3 stepped together, one
-// per lane.
+// Batched torque generation (torque_batch.hpp): four runs of pinv, sr, lg or lee-V3 stepped
+// together, one per lane.
 //
 // Layout (structure of arrays): every per-run scalar of RunLoop (torque_simulation.cpp) is a
 // V4d, lane j = run j: the angles g[i], the entries of F (f[r][i]) and of A = FFᵀ (a[9],
@@ -26,7 +26,7 @@ namespace {
 using namespace internal::batch;
 
 // The laws with a batched step (HasTorqueBatchKernel).
-enum class LawKind { kPinv, kSr, kLg, kLeeV3 };
+enum class LawKind { kPinv, kSr, kLg, kLeeV3, kLeeV5 };
 
 struct LawLanes {
   LawKind kind;
@@ -126,45 +126,100 @@ CMGLAB_BATCH_INLINE void DetGradient(const KinematicsLanes& k, V4d grad[4]) {
   for (int i = 0; i < 4; ++i) grad[i] = Dot3(k.f, ah, i, i);
 }
 
-// V3 = −½ ln det A with its gradient and Hessian (EvalLogDet and its four-lane kernel, eq. 21
-// corrected), then eq. (7) as LeeRule computes it: B = cB̂ + I (W = I), SmallCholesky<4> with the
-// rows [Fᵀ n] solved together, M = FY, v = M⁻¹(u + ρFB⁻¹n), γ̇ = Yv − ρB⁻¹n. False in the lanes
-// that need the scalar law (B or M rejected, anything not finite).
-CMGLAB_BATCH_INLINE Mask LeeV3(const LawOptions& o, const KinematicsLanes& k, const V4d u[3],
-                               StepLanes* st) {
-  alignas(32) V4d adj[9], det, ah[3][4], af[3][4];
-  Adjugate(k.a, adj, &det);
-  // ‖A‖ (Eigen's order, as in Conditioning), det_tol = 16ε‖A‖³, det_floored = max(det, det_tol).
+// The index's value, gradient n, Hessian B̂ (column-major as Eigen holds it: hess[i][j] = B̂(i, j))
+// and the limiter's ε, for the lanes.
+struct alignas(32) IndexLanes {
+  alignas(32) V4d value, epsilon, grad[4], hess[4][4];
+};
+
+// ‖A‖ as Eigen's Matrix3d::norm() sums it: (((q0 + q2) + (q4 + q6)) + ((q1 + q3) + (q5 + q7))) +
+// q8.
+CMGLAB_BATCH_INLINE V4d Norm3x3(const V4d a[9]) {
   alignas(32) V4d sq[9];
-  for (int e = 0; e < 9; ++e) sq[e] = k.a[e] * k.a[e];
-  const V4d norm =
-      Sqrt((((sq[0] + sq[2]) + (sq[4] + sq[6])) + ((sq[1] + sq[3]) + (sq[5] + sq[7]))) + sq[8]);
+  for (int e = 0; e < 9; ++e) sq[e] = a[e] * a[e];
+  return Sqrt((((sq[0] + sq[2]) + (sq[4] + sq[6])) + ((sq[1] + sq[3]) + (sq[5] + sq[7]))) + sq[8]);
+}
+
+// LimiterEpsilon(J, Th): 1 unless Th > 0 and J < Th, then max(J, 0)/Th.
+CMGLAB_BATCH_INLINE V4d Epsilon(const V4d& J, double th) {
+  const Mask below = th > 0 ? (J < th) : Mask{0, 0, 0, 0};
+  return Select(below, Max(J, Splat(0.0)) / (th > 0 ? th : 1.0), Splat(1.0));
+}
+
+// V3 = −½ ln det A (EvalLogDet and its four-lane kernel; eq. 21 corrected): the value from libm's
+// log per lane, the derivatives over det_floored = max(det, 16ε‖A‖³), or Th where limited.
+CMGLAB_BATCH_INLINE void IndexV3(const LawOptions& o, const KinematicsLanes& k, IndexLanes* x) {
+  alignas(32) V4d adj[9], det, ah[3][4], af[3][4], fah[4][4];
+  Adjugate(k.a, adj, &det);
+  const V4d norm = Norm3x3(k.a);
   const V4d tol = 16 * std::numeric_limits<double>::epsilon() * norm * norm * norm;
   const V4d floored = Max(det, tol);
-  for (int j = 0; j < 4; ++j)
-    st->index_value[j] = det[j] <= tol[j] ? kInf : -0.5 * std::log(det[j]);
-  // ε = LimiterEpsilon(det, Th): 1 unless Th > 0 and det < Th, then max(det, 0)/Th; the scale is
-  // Th where ε < 1.
+  for (int j = 0; j < 4; ++j) x->value[j] = det[j] <= tol[j] ? kInf : -0.5 * std::log(det[j]);
   const double th = o.limiter_threshold;
-  const Mask below = th > 0 ? (det < th) : Mask{0, 0, 0, 0};
-  const V4d epsilon = Select(below, Max(det, Splat(0.0)) / (th > 0 ? th : 1.0), Splat(1.0));
-  st->limited = epsilon < 1.0;
-  const V4d denom = Select(st->limited, Splat(th), floored), d = Max(det, Splat(0.0));
+  x->epsilon = Epsilon(det, th);
+  const V4d denom = Select(x->epsilon < 1.0, Splat(th), floored), d = Max(det, Splat(0.0));
   AdjTimes(adj, k.h, ah);
   AdjTimes(adj, k.f, af);
-  alignas(32) V4d fah[4][4], grad[4], b[4][4];  // fah[i][j] = (Fᵀ adj H)(i, j); b[i][j] = B(i, j)
   for (int i = 0; i < 4; ++i)
-    for (int j = 0; j < 4; ++j) fah[i][j] = Dot3(k.f, ah, i, j);
-  for (int i = 0; i < 4; ++i) grad[i] = fah[i][i] / denom;
+    for (int j = 0; j < 4; ++j) fah[i][j] = Dot3(k.f, ah, i, j);  // (Fᵀ adj H)(i, j)
+  for (int i = 0; i < 4; ++i) x->grad[i] = fah[i][i] / denom;
   const V4d s = denom * denom;
   for (int j = 0; j < 4; ++j)
     for (int i = 0; i < 4; ++i) {
       const V4d faf = Dot3(k.f, af, i, j), hah = Dot3(k.h, ah, i, j);
       V4d h = fah[i][j] * fah[j][i] + faf * hah;
       if (i == j) h = h + d * (faf - hah);
-      b[i][j] = o.c * (h / s);
-      if (i == j) b[i][j] = b[i][j] + 1.0;
+      x->hess[i][j] = h / s;
     }
+}
+
+// V5 = −½ det A (EvalDet): ∇V5 = diag Fᵀ adj H, the Hessian in its polynomial form (v5_det.cpp),
+// every product in Eigen's order: FᵀM (p0 + p1) + p2, A·M as adj·M, tr A = a00 + (a11 + a22).
+CMGLAB_BATCH_INLINE void IndexV5(const LawOptions& o, const KinematicsLanes& k, IndexLanes* x) {
+  alignas(32) V4d adj[9], det, ah[3][4], af[3][4], aF[3][4], aH[3][4];
+  Adjugate(k.a, adj, &det);
+  x->value = -0.5 * det;
+  x->epsilon = Epsilon(det, o.limiter_threshold);
+  AdjTimes(adj, k.h, ah);
+  AdjTimes(adj, k.f, af);
+  AdjTimes(k.a, k.f, aF);
+  AdjTimes(k.a, k.h, aH);
+  for (int i = 0; i < 4; ++i) x->grad[i] = Dot3(k.f, ah, i, i);
+  const V4d tr = k.a[0] + (k.a[4] + k.a[8]);
+  const V4d m2tr = -2.0 * tr;
+  for (int j = 0; j < 4; ++j)
+    for (int i = 0; i < 4; ++i) {
+      const V4d ftf = Dot3(k.f, k.f, i, j), hth = Dot3(k.h, k.h, i, j);
+      const V4d fth = Dot3(k.f, k.h, i, j), fth_t = Dot3(k.f, k.h, j, i);
+      const V4d ftah = Dot3(k.f, aH, i, j), ftah_t = Dot3(k.f, aH, j, i);
+      const V4d ftaf = Dot3(k.f, aF, i, j), htah = Dot3(k.h, aH, i, j);
+      V4d h = m2tr * (fth * fth_t + ftf * hth) +
+              2.0 * (((fth * ftah_t + ftf * htah) + hth * ftaf) + fth_t * ftah);
+      if (i == j) h = h + 2.0 * (Dot3(k.h, ah, i, i) - Dot3(k.f, af, i, i));
+      x->hess[i][j] = h * -0.5;
+    }
+  // LimitGeneric: ε∇V and ε²B̂ where ε ≠ 1.
+  const Mask scaled = x->epsilon != 1.0;
+  if (!Any(scaled)) return;
+  const V4d e2 = x->epsilon * x->epsilon;
+  for (int i = 0; i < 4; ++i) {
+    x->grad[i] = Select(scaled, x->grad[i] * x->epsilon, x->grad[i]);
+    for (int j = 0; j < 4; ++j) x->hess[i][j] = Select(scaled, x->hess[i][j] * e2, x->hess[i][j]);
+  }
+}
+
+// Eq. (7) as LeeRule computes it from the index: B = cB̂ + I (W = I), SmallCholesky<4> with the
+// rows [Fᵀ n] solved together, M = FY, v = M⁻¹(u + ρFB⁻¹n), γ̇ = Yv − ρB⁻¹n. False in the lanes
+// that need the scalar law (B or M rejected, anything not finite).
+CMGLAB_BATCH_INLINE Mask Lee(const LawOptions& o, const KinematicsLanes& k, const V4d u[3],
+                             const IndexLanes& x, StepLanes* st) {
+  st->index_value = x.value;
+  st->limited = x.epsilon < 1.0;
+  const V4d* grad = x.grad;
+  alignas(32) V4d b[4][4];  // b[i][j] = B(i, j)
+  for (int i = 0; i < 4; ++i)
+    for (int j = 0; j < 4; ++j) b[i][j] = o.c * x.hess[i][j];
+  for (int i = 0; i < 4; ++i) b[i][i] = b[i][i] + 1.0;  // (no + 0 off the diagonal: −0 stays)
   Mask ok = Finite<4>(grad);
   for (int i = 0; i < 4; ++i) ok &= Finite<4>(b[i]);
   // SmallCholesky<4>::Compute from B's lower triangle.
@@ -233,7 +288,7 @@ CMGLAB_BATCH_INLINE void Rates(const LawLanes& law, const KinematicsLanes& k, co
     const V4d det = (a[0] * (a[4] * a[8] - a[7] * a[5]) - a[3] * (a[1] * a[8] - a[7] * a[2])) +
                     a[6] * (a[1] * a[5] - a[4] * a[2]);
     const V4d e = -o.mu * det;
-    alignas(32) V4d lambda;
+    alignas(32) V4d lambda = Splat(0.0);
     for (int j = 0; j < 4; ++j) lambda[j] = o.lambda0 * std::exp(e[j]);
     const V4d off = lambda * 0.0;
     alignas(32) V4d shifted[9];
@@ -251,7 +306,13 @@ CMGLAB_BATCH_INLINE void Rates(const LawLanes& law, const KinematicsLanes& k, co
     FTransposeTimes(k.f, w, rates);
     for (int i = 0; i < 4; ++i) rates[i] = rates[i] + o.lg_gain * grad[i];
   } else {
-    ok = LeeV3(o, k, u, st);
+    IndexLanes x{};
+    if constexpr (kKind == LawKind::kLeeV3) {
+      IndexV3(o, k, &x);
+    } else {
+      IndexV5(o, k, &x);
+    }
+    ok = Lee(o, k, u, x, st);
   }
   ok &= Finite<4>(rates);  // the base's check
   if (All(ok)) return;
@@ -270,7 +331,7 @@ struct Batch {
 // RunLoop for one law, four lanes. False if a lane left what the batch reproduces.
 template <LawKind kKind>
 CMGLAB_BATCH_INLINE bool RunLanes(const Batch& b, TorqueRunStats* out) {
-  constexpr bool kWithH = kKind == LawKind::kLg || kKind == LawKind::kLeeV3;
+  constexpr bool kWithH = kKind != LawKind::kPinv && kKind != LawKind::kSr;
   const TorqueRunOptions& o = *b.run;
   const long steps = std::lround(o.duration / o.dt);
   SequenceLanes command;
@@ -316,6 +377,8 @@ CMGLAB_BATCH_INLINE bool Run(const Batch& b, TorqueRunStats* out) {
       return RunLanes<LawKind::kLg>(b, out);
     case LawKind::kLeeV3:
       return RunLanes<LawKind::kLeeV3>(b, out);
+    case LawKind::kLeeV5:
+      return RunLanes<LawKind::kLeeV5>(b, out);
   }
   return false;
 }
@@ -336,7 +399,7 @@ LawKind KindOf(const LawOptions& law) {
   if (law.law == "pinv") return LawKind::kPinv;
   if (law.law == "sr") return LawKind::kSr;
   if (law.law == "lg") return LawKind::kLg;
-  return LawKind::kLeeV3;
+  return law.index == IndexId::kV3 ? LawKind::kLeeV3 : LawKind::kLeeV5;
 }
 
 }  // namespace
@@ -366,9 +429,10 @@ bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run, st
     return false;
   };
   if (law.law != "pinv" && law.law != "sr" && law.law != "lg" && law.law != "lee")
-    return no("only pinv, sr, lg and lee-V3 have a batched kernel");
+    return no("only pinv, sr, lg, lee-V3 and lee-V5 have a batched kernel");
   if (law.law == "lee") {
-    if (law.index != IndexId::kV3) return no("only lee-V3 has a batched kernel of lee");
+    if (law.index != IndexId::kV3 && law.index != IndexId::kV5)
+      return no("only lee-V3 and lee-V5 have a batched kernel of lee");
     if (law.W.size() > 0) return no("a weight matrix W");
     if (law.b_eigenvalue_floor) return no("the eigenvalue floor");
   }

@@ -40,6 +40,7 @@ CMGLAB_BATCH_INLINE V4d Select(const Mask& m, const V4d& a, const V4d& b) {
   return (V4d)(((V4l)a & (V4l)m) | ((V4l)b & ~(V4l)m));
 }
 CMGLAB_BATCH_INLINE bool All(const Mask& m) { return (m[0] & m[1] & m[2] & m[3]) != 0; }
+CMGLAB_BATCH_INLINE bool Any(const Mask& m) { return (m[0] | m[1] | m[2] | m[3]) != 0; }
 CMGLAB_BATCH_INLINE V4d Abs(const V4d& x) {
   const V4l magnitude = {~0ull >> 1, ~0ull >> 1, ~0ull >> 1, ~0ull >> 1};
   return (V4d)((V4l)x & magnitude);

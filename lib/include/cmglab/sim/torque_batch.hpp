@@ -30,7 +30,7 @@ namespace cmglab {
 inline constexpr int kTorqueBatchLanes = 4;
 
 // Whether a batched kernel steps this law with these options (else false, the reason in *why).
-// Today: pinv, sr, lg and lee-V3 (W = I, no eigenvalue floor, any Th) with the analytic back-end, no rate limit, no recording, no reported
+// Today: pinv, sr, lg, lee-V3 and lee-V5 (W = I, no eigenvalue floor, any Th) with the analytic back-end, no rate limit, no recording, no reported
 // index and no encounter classification (the Monte Carlo's settings); the four profiles must be
 // sinusoids of one shape (checked by RunTorqueGenerationBatch4).
 bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run,
