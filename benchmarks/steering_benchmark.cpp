@@ -203,6 +203,9 @@ void BM_MonteCarloBatch(benchmark::State& state, LawOptions o) {
 MONTE_CARLO_BATCH_BENCHMARK(pinv, Law("pinv"));
 MONTE_CARLO_BATCH_BENCHMARK(sr, Law("sr"));
 MONTE_CARLO_BATCH_BENCHMARK(lg, Law("lg"));
+MONTE_CARLO_BATCH_BENCHMARK(lee_V1, Law("lee", IndexId::kV1));
+MONTE_CARLO_BATCH_BENCHMARK(lee_V2, Law("lee", IndexId::kV2));
+MONTE_CARLO_BATCH_BENCHMARK(lee_V2_th0_1, Law("lee", IndexId::kV2, HessianMode::kPaper, 0.1));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V3, Law("lee", IndexId::kV3));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V3_th0_1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V5, Law("lee", IndexId::kV5));

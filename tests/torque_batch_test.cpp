@@ -135,7 +135,14 @@ TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
   LawOptions lee_v5 = lee_v3, lee_v5_limited = lee_v3;
   lee_v5.index = lee_v5_limited.index = IndexId::kV5;
   lee_v5_limited.limiter_threshold = 0.1;
-  std::vector<std::pair<std::string, LawOptions>> laws = {{"lee-V3", lee_v3},
+  LawOptions lee_v1 = lee_v3, lee_v2 = lee_v3, lee_v2_limited = lee_v3;
+  lee_v1.index = IndexId::kV1;
+  lee_v2.index = lee_v2_limited.index = IndexId::kV2;
+  lee_v2_limited.limiter_threshold = 0.1;
+  std::vector<std::pair<std::string, LawOptions>> laws = {{"lee-V1", lee_v1},
+                                                          {"lee-V2", lee_v2},
+                                                          {"lee-V2-th0.1", lee_v2_limited},
+                                                          {"lee-V3", lee_v3},
                                                           {"lee-V3-th0.1", lee_v3_limited},
                                                           {"lee-V5", lee_v5},
                                                           {"lee-V5-th0.1", lee_v5_limited}};
@@ -213,9 +220,14 @@ TEST(TorqueBatch, WhatTheKernelDoesNotReproduceIsRefused) {
   EXPECT_TRUE(HasTorqueBatchKernel(o, run, &why)) << why;
   LawOptions lee = o;
   lee.law = "lee";
-  lee.index = IndexId::kV1;
+  lee.index = IndexId::kV4;
   EXPECT_FALSE(HasTorqueBatchKernel(lee, run, &why));
-  EXPECT_NE(why.find("lee-V3 and lee-V5"), std::string::npos) << why;
+  EXPECT_NE(why.find("lee-V1, V2, V3 and V5"), std::string::npos) << why;
+  LawOptions exact = lee;
+  exact.index = IndexId::kV1;
+  EXPECT_TRUE(HasTorqueBatchKernel(exact, run));
+  exact.hessian = HessianMode::kExact;
+  EXPECT_FALSE(HasTorqueBatchKernel(exact, run));
   LawOptions weighted = lee;
   weighted.index = IndexId::kV3;
   EXPECT_TRUE(HasTorqueBatchKernel(weighted, run));

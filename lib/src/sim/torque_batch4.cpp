@@ -1,5 +1,5 @@
-// Batched torque generation (torque_batch.hpp): four runs of pinv, sr, lg or lee-V3 stepped
-// together, one per lane.
+// Batched torque generation (torque_batch.hpp): four runs of one law (pinv, sr, lg, lee with V1,
+// V2, V3 or V5) stepped together, one per lane.
 //
 // Layout (structure of arrays): every per-run scalar of RunLoop (torque_simulation.cpp) is a
 // V4d, lane j = run j: the angles g[i], the entries of F (f[r][i]) and of A = FFᵀ (a[9],
@@ -26,7 +26,7 @@ namespace {
 using namespace internal::batch;
 
 // The laws with a batched step (HasTorqueBatchKernel).
-enum class LawKind { kPinv, kSr, kLg, kLeeV3, kLeeV5 };
+enum class LawKind { kPinv, kSr, kLg, kLeeV1, kLeeV2, kLeeV3, kLeeV5 };
 
 struct LawLanes {
   LawKind kind;
@@ -208,6 +208,107 @@ CMGLAB_BATCH_INLINE void IndexV5(const LawOptions& o, const KinematicsLanes& k, 
   }
 }
 
+// if (λ_a < λ_b) swap them and rows a, b of XᵀF and XᵀH, lane by lane.
+CMGLAB_BATCH_INLINE void OrderRows(int a, int b, V4d lambda[3], V4d (&xtf)[3][4],
+                                   V4d (&xth)[3][4]) {
+  const Mask swap = lambda[a] < lambda[b];
+  const V4d la = lambda[a];
+  lambda[a] = Select(swap, lambda[b], la);
+  lambda[b] = Select(swap, la, lambda[b]);
+  for (int i = 0; i < 4; ++i) {
+    const V4d fa = xtf[a][i], ha = xth[a][i];
+    xtf[a][i] = Select(swap, xtf[b][i], fa);
+    xtf[b][i] = Select(swap, fa, xtf[b][i]);
+    xth[a][i] = Select(swap, xth[b][i], ha);
+    xth[b][i] = Select(swap, ha, xth[b][i]);
+  }
+}
+
+// X, the eigenvectors of lane j's A from SymmetricEigen3::Compute (acos/cos: libm), column-major.
+[[gnu::noinline]] void LaneEigenvectors(const KinematicsLanes& k, int j, double X[9]) {
+  SymmetricEigen3 es;
+  es.Compute(LaneA(k, j));
+  for (int e = 0; e < 9; ++e) X[e] = es.vectors().data()[e];
+}
+
+// V1 = σ1/σ3 and V2 = −ln σ3 with the paper's Hessian (ComputeSigmaData, EvalConditionNumber,
+// EvalLogSigmaMin): eigenvectors per lane, λ_k = ‖Fᵀx_k‖² (descending), σ_k, σ_k,i = λ_k,i/(2σ_k)
+// and the paper's σ_k,ii = −(x_kᵀf_i)²/σ_k. False in the lanes whose eigenvalues form a group
+// (a repeated pair within 1e-9 λ1: the scalar law averages them).
+template <bool kConditionNumber>
+CMGLAB_BATCH_INLINE Mask IndexSigma(const LawOptions& o, const KinematicsLanes& k, IndexLanes* x) {
+  alignas(32) V4d X[9], xtf[3][4], xth[3][4], lambda[3];
+  for (int j = 0; j < 4; ++j) {
+    alignas(32) double e[9];
+    LaneEigenvectors(k, j, e);
+    for (int m = 0; m < 9; ++m) X[m][j] = e[m];
+  }
+  // Xᵀ F and Xᵀ H ((X0c M0i + X1c M1i) + X2c M2i), λ_c = (a0 + a1) + (a2 + a3), a_i = (XᵀF)ci².
+  for (int c = 0; c < 3; ++c) {
+    for (int i = 0; i < 4; ++i) {
+      xtf[c][i] = (X[3 * c] * k.f[0][i] + X[3 * c + 1] * k.f[1][i]) + X[3 * c + 2] * k.f[2][i];
+      xth[c][i] = (X[3 * c] * k.h[0][i] + X[3 * c + 1] * k.h[1][i]) + X[3 * c + 2] * k.h[2][i];
+    }
+    lambda[c] = (xtf[c][0] * xtf[c][0] + xtf[c][1] * xtf[c][1]) +
+                (xtf[c][2] * xtf[c][2] + xtf[c][3] * xtf[c][3]);
+  }
+  // Descending order (SortedEigenpairs' three compare-exchanges, rows swapped along).
+  OrderRows(0, 1, lambda, xtf, xth), OrderRows(1, 2, lambda, xtf, xth);
+  OrderRows(0, 1, lambda, xtf, xth);
+  const Mask distinct = ((lambda[0] - lambda[1]) > 1e-9 * lambda[0]) &
+                        ((lambda[1] - lambda[2]) > 1e-9 * lambda[0]);  // kGroupTolerance
+  // GroupedSigmas for three groups of one: σ_k = √λ_k above 16ε‖A‖, else 0; floored at √(16ε‖A‖).
+  const V4d lam_tol = 16 * std::numeric_limits<double>::epsilon() * Norm3x3(k.a);
+  const V4d floor = Sqrt(lam_tol);
+  alignas(32) V4d sigma[3], se[3], d[3][4], d2[3][4];
+  for (int c = 0; c < 3; c += 2) {
+    sigma[c] = Select(lambda[c] > lam_tol, Sqrt(lambda[c]), Splat(0.0));
+    se[c] = Max(sigma[c], floor);
+    for (int i = 0; i < 4; ++i) {
+      d[c][i] = 0.0 + -2.0 * (xtf[c][i] * xth[c][i]);    // λ_c,i (the mean over one member)
+      d2[c][i] = 0.0 - (xtf[c][i] * xtf[c][i]) / se[c];  // paper: σ_c,ii
+      d[c][i] = d[c][i] / (2 * se[c]);                   // σ_c,i = λ_c,i/(2σ_c)
+    }
+  }
+  const V4d s1 = sigma[0], s3 = sigma[2], s3e = se[2];
+  const V4d* d1 = d[0];
+  const V4d* d3 = d[2];
+  if constexpr (kConditionNumber) {
+    x->value = Select(s3 > 0.0, s1 / Select(s3 > 0.0, s3, Splat(1.0)), Splat(kInf));
+    const V4d inv2 = 1.0 / (s3e * s3e), c1 = s1 / (s3e * s3e), c2 = s1 * inv2;
+    const V4d c3 = 2 * s1 * inv2 / s3e;
+    for (int i = 0; i < 4; ++i) {
+      x->grad[i] = d1[i] / s3e - c1 * d3[i];
+      for (int j = 0; j < 4; ++j) {
+        const V4d h0 = i == j ? d2[0][i] : Splat(0.0), h2 = i == j ? d2[2][i] : Splat(0.0);
+        x->hess[i][j] =
+            ((h0 / s3e - inv2 * (d1[i] * d3[j] + d3[i] * d1[j])) - c2 * h2) + (c3 * d3[i]) * d3[j];
+      }
+    }
+  } else {
+    for (int j = 0; j < 4; ++j) x->value[j] = s3[j] > 0 ? -std::log(s3[j]) : kInf;
+    const V4d s3e2 = s3e * s3e;
+    for (int i = 0; i < 4; ++i) {
+      x->grad[i] = -d3[i] / s3e;
+      for (int j = 0; j < 4; ++j) {
+        const V4d h2 = i == j ? d2[2][i] : Splat(0.0);
+        x->hess[i][j] = (d3[i] * d3[j] - s3e * h2) / s3e2;
+      }
+    }
+  }
+  // LimitGeneric on J = σ3.
+  x->epsilon = Epsilon(s3, o.limiter_threshold);
+  const Mask scaled = x->epsilon != 1.0;
+  if (Any(scaled)) {
+    const V4d e2 = x->epsilon * x->epsilon;
+    for (int i = 0; i < 4; ++i) {
+      x->grad[i] = Select(scaled, x->grad[i] * x->epsilon, x->grad[i]);
+      for (int j = 0; j < 4; ++j) x->hess[i][j] = Select(scaled, x->hess[i][j] * e2, x->hess[i][j]);
+    }
+  }
+  return distinct;
+}
+
 // Eq. (7) as LeeRule computes it from the index: B = cB̂ + I (W = I), SmallCholesky<4> with the
 // rows [Fᵀ n] solved together, M = FY, v = M⁻¹(u + ρFB⁻¹n), γ̇ = Yv − ρB⁻¹n. False in the lanes
 // that need the scalar law (B or M rejected, anything not finite).
@@ -307,12 +408,15 @@ CMGLAB_BATCH_INLINE void Rates(const LawLanes& law, const KinematicsLanes& k, co
     for (int i = 0; i < 4; ++i) rates[i] = rates[i] + o.lg_gain * grad[i];
   } else {
     IndexLanes x{};
+    ok = Mask{-1, -1, -1, -1};
     if constexpr (kKind == LawKind::kLeeV3) {
       IndexV3(o, k, &x);
-    } else {
+    } else if constexpr (kKind == LawKind::kLeeV5) {
       IndexV5(o, k, &x);
+    } else {
+      ok = IndexSigma<kKind == LawKind::kLeeV1>(o, k, &x);
     }
-    ok = Lee(o, k, u, x, st);
+    ok &= Lee(o, k, u, x, st);
   }
   ok &= Finite<4>(rates);  // the base's check
   if (All(ok)) return;
@@ -379,6 +483,10 @@ CMGLAB_BATCH_INLINE bool Run(const Batch& b, TorqueRunStats* out) {
       return RunLanes<LawKind::kLeeV3>(b, out);
     case LawKind::kLeeV5:
       return RunLanes<LawKind::kLeeV5>(b, out);
+    case LawKind::kLeeV1:
+      return RunLanes<LawKind::kLeeV1>(b, out);
+    case LawKind::kLeeV2:
+      return RunLanes<LawKind::kLeeV2>(b, out);
   }
   return false;
 }
@@ -399,7 +507,16 @@ LawKind KindOf(const LawOptions& law) {
   if (law.law == "pinv") return LawKind::kPinv;
   if (law.law == "sr") return LawKind::kSr;
   if (law.law == "lg") return LawKind::kLg;
-  return law.index == IndexId::kV3 ? LawKind::kLeeV3 : LawKind::kLeeV5;
+  switch (law.index) {
+    case IndexId::kV1:
+      return LawKind::kLeeV1;
+    case IndexId::kV2:
+      return LawKind::kLeeV2;
+    case IndexId::kV3:
+      return LawKind::kLeeV3;
+    default:
+      return LawKind::kLeeV5;
+  }
 }
 
 }  // namespace
@@ -429,10 +546,13 @@ bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run, st
     return false;
   };
   if (law.law != "pinv" && law.law != "sr" && law.law != "lg" && law.law != "lee")
-    return no("only pinv, sr, lg, lee-V3 and lee-V5 have a batched kernel");
+    return no("only pinv, sr, lg and lee-V1, V2, V3, V5 have a batched kernel");
   if (law.law == "lee") {
-    if (law.index != IndexId::kV3 && law.index != IndexId::kV5)
-      return no("only lee-V3 and lee-V5 have a batched kernel of lee");
+    const IndexId i = law.index;
+    if (i != IndexId::kV1 && i != IndexId::kV2 && i != IndexId::kV3 && i != IndexId::kV5)
+      return no("only lee-V1, V2, V3 and V5 have a batched kernel of lee");
+    if ((i == IndexId::kV1 || i == IndexId::kV2) && law.hessian != HessianMode::kPaper)
+      return no("lee-V1 and V2 are batched in the paper's Hessian mode only");
     if (law.W.size() > 0) return no("a weight matrix W");
     if (law.b_eigenvalue_floor) return no("the eigenvalue floor");
   }

@@ -30,9 +30,10 @@ namespace cmglab {
 inline constexpr int kTorqueBatchLanes = 4;
 
 // Whether a batched kernel steps this law with these options (else false, the reason in *why).
-// Today: pinv, sr, lg, lee-V3 and lee-V5 (W = I, no eigenvalue floor, any Th) with the analytic back-end, no rate limit, no recording, no reported
-// index and no encounter classification (the Monte Carlo's settings); the four profiles must be
-// sinusoids of one shape (checked by RunTorqueGenerationBatch4).
+// Today: pinv, sr, lg, and lee with V3 or V5 (any limiter threshold) or with V1 or V2 in the
+// paper's Hessian mode (any threshold), W = I and no eigenvalue floor; the analytic back-end, no
+// rate limit, no recording, no reported index and no encounter classification (the Monte Carlo's
+// settings). The four profiles must be sinusoids of one shape (RunTorqueGenerationBatch4).
 bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run,
                           std::string* why = nullptr);
 
