@@ -202,6 +202,7 @@ void BM_MonteCarloBatch(benchmark::State& state, LawOptions o) {
   BENCHMARK_CAPTURE(BM_MonteCarloBatch, name, law)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond)
 MONTE_CARLO_BATCH_BENCHMARK(pinv, Law("pinv"));
 MONTE_CARLO_BATCH_BENCHMARK(sr, Law("sr"));
+MONTE_CARLO_BATCH_BENCHMARK(sda, Law("sda"));
 MONTE_CARLO_BATCH_BENCHMARK(lg, Law("lg"));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V1, Law("lee", IndexId::kV1));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V2, Law("lee", IndexId::kV2));

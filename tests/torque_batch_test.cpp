@@ -146,7 +146,7 @@ TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
                                                           {"lee-V3-th0.1", lee_v3_limited},
                                                           {"lee-V5", lee_v5},
                                                           {"lee-V5-th0.1", lee_v5_limited}};
-  for (const char* law : {"pinv", "sr", "lg"}) {
+  for (const char* law : {"pinv", "sr", "sda", "lg"}) {
     LawOptions o;
     o.law = law;
     laws.push_back({law, o});
@@ -176,9 +176,10 @@ TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
       for (const TorqueRunStats& s : scalar)
         fallbacks += s.fallback_steps, limited += s.limited_steps;
     }
-    // pinv, lg and lee fall back at the singular start (sr's λ keeps its matrix regular), and the
+    // pinv, lg and lee fall back at the singular start (sr's and sda's λ keep their inverses
+    // finite), and the
     // limiter acts: the comparison above covers the lanes that leave the common path.
-    if (name != "sr") {
+    if (name != "sr" && name != "sda") {
       EXPECT_GT(fallbacks, 0) << name;
     }
     if (name.find("-th") != std::string::npos) {

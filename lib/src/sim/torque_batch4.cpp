@@ -26,7 +26,7 @@ namespace {
 using namespace internal::batch;
 
 // The laws with a batched step (HasTorqueBatchKernel).
-enum class LawKind { kPinv, kSr, kLg, kLeeV1, kLeeV2, kLeeV3, kLeeV5 };
+enum class LawKind { kPinv, kSr, kSda, kLg, kLeeV1, kLeeV2, kLeeV3, kLeeV5 };
 
 struct LawLanes {
   LawKind kind;
@@ -369,6 +369,49 @@ CMGLAB_BATCH_INLINE Mask Lee(const LawOptions& o, const KinematicsLanes& k, cons
   return ok;
 }
 
+// λ = λ0 exp(−μ det A) of sr and sda, det A by Eigen's 3×3 determinant (libm's exp per lane).
+CMGLAB_BATCH_INLINE V4d SrLambda(const LawOptions& o, const V4d* a) {
+  const V4d det = (a[0] * (a[4] * a[8] - a[7] * a[5]) - a[3] * (a[1] * a[8] - a[7] * a[2])) +
+                  a[6] * (a[1] * a[5] - a[4] * a[2]);
+  const V4d e = -o.mu * det;
+  alignas(32) V4d lambda = Splat(0.0);
+  for (int j = 0; j < 4; ++j) lambda[j] = o.lambda0 * std::exp(e[j]);
+  return lambda;
+}
+
+// Eigen's SelfAdjointEigenSolver of lane j's A (iterative: per lane, as the scalar law runs it):
+// eigenvectors V (column-major) and eigenvalues l, ascending.
+[[gnu::noinline]] void LaneSelfAdjointEigen(const KinematicsLanes& k, int j, double V[9],
+                                            double l[3]) {
+  const Eigen::SelfAdjointEigenSolver<Mat3> es(LaneA(k, j));
+  for (int e = 0; e < 9; ++e) V[e] = es.eigenvectors().data()[e];
+  for (int e = 0; e < 3; ++e) l[e] = es.eigenvalues()[e];
+}
+
+// SdaRule: w = Vᵀu, w0 /= max(l0, 0) + λ, w1 = w1/l1 (0 below 1e-12 l2), w2 = w2/l2 (0 at l2 ≤ 0),
+// γ̇ = Fᵀ(Vw); Vᵀu and Fᵀz as (p0 + p1) + p2, Vw as Eigen's 3×3 · 3 (row 2 p0 + (p1 + p2)).
+CMGLAB_BATCH_INLINE void Sda(const LawOptions& o, const KinematicsLanes& k, const V4d u[3],
+                             V4d rates[4]) {
+  const V4d lambda = SrLambda(o, k.a);
+  alignas(32) V4d v[9], l[3], w[3], z[3];
+  for (int j = 0; j < 4; ++j) {
+    alignas(32) double ve[9], le[3];
+    LaneSelfAdjointEigen(k, j, ve, le);
+    for (int e = 0; e < 9; ++e) v[e][j] = ve[e];
+    for (int e = 0; e < 3; ++e) l[e][j] = le[e];
+  }
+  for (int i = 0; i < 3; ++i) w[i] = (v[3 * i] * u[0] + v[3 * i + 1] * u[1]) + v[3 * i + 2] * u[2];
+  const V4d tiny = 1e-12 * l[2];
+  w[0] = w[0] / (Max(l[0], Splat(0.0)) + lambda);
+  w[1] = Select(l[1] > tiny, w[1] / l[1], Splat(0.0));
+  w[2] = Select(l[2] > 0.0, w[2] / l[2], Splat(0.0));
+  for (int r = 0; r < 3; ++r) {
+    const V4d p0 = v[r] * w[0], p1 = v[r + 3] * w[1], p2 = v[r + 6] * w[2];
+    z[r] = r < 2 ? (p0 + p1) + p2 : p0 + (p1 + p2);
+  }
+  FTransposeTimes(k.f, z, rates);
+}
+
 // The law's step for the four lanes, lanes off the common path by ScalarLane.
 template <LawKind kKind>
 CMGLAB_BATCH_INLINE void Rates(const LawLanes& law, const KinematicsLanes& k, const V4d u[3],
@@ -386,16 +429,14 @@ CMGLAB_BATCH_INLINE void Rates(const LawLanes& law, const KinematicsLanes& k, co
     // SrRule<false>: λ = λ0 exp(−μ det A) (Eigen's 3×3 determinant), A + λI (+ λ·0 off the
     // diagonal, as Eigen adds λE).
     const V4d* a = k.a;
-    const V4d det = (a[0] * (a[4] * a[8] - a[7] * a[5]) - a[3] * (a[1] * a[8] - a[7] * a[2])) +
-                    a[6] * (a[1] * a[5] - a[4] * a[2]);
-    const V4d e = -o.mu * det;
-    alignas(32) V4d lambda = Splat(0.0);
-    for (int j = 0; j < 4; ++j) lambda[j] = o.lambda0 * std::exp(e[j]);
-    const V4d off = lambda * 0.0;
+    const V4d lambda = SrLambda(o, a), off = lambda * 0.0;
     alignas(32) V4d shifted[9];
     for (int m = 0; m < 9; ++m) shifted[m] = a[m] + (m % 4 == 0 ? lambda : off);
     ok = Solve3(shifted, u, w);
     FTransposeTimes(k.f, w, rates);
+  } else if constexpr (kKind == LawKind::kSda) {
+    ok = Mask{-1, -1, -1, -1};
+    Sda(o, k, u, rates);
   } else if constexpr (kKind == LawKind::kLg) {
     // LgRule: ∇m = −2∇V5, A w = u − k F∇m, γ̇ = Fᵀw + k∇m.
     alignas(32) V4d grad[4], fg[3], rhs[3];
@@ -435,7 +476,8 @@ struct Batch {
 // RunLoop for one law, four lanes. False if a lane left what the batch reproduces.
 template <LawKind kKind>
 CMGLAB_BATCH_INLINE bool RunLanes(const Batch& b, TorqueRunStats* out) {
-  constexpr bool kWithH = kKind != LawKind::kPinv && kKind != LawKind::kSr;
+  constexpr bool kWithH =
+      kKind != LawKind::kPinv && kKind != LawKind::kSr && kKind != LawKind::kSda;
   const TorqueRunOptions& o = *b.run;
   const long steps = std::lround(o.duration / o.dt);
   SequenceLanes command;
@@ -477,6 +519,8 @@ CMGLAB_BATCH_INLINE bool Run(const Batch& b, TorqueRunStats* out) {
       return RunLanes<LawKind::kPinv>(b, out);
     case LawKind::kSr:
       return RunLanes<LawKind::kSr>(b, out);
+    case LawKind::kSda:
+      return RunLanes<LawKind::kSda>(b, out);
     case LawKind::kLg:
       return RunLanes<LawKind::kLg>(b, out);
     case LawKind::kLeeV3:
@@ -506,6 +550,7 @@ bool RunAvx2(const Batch& b, TorqueRunStats* out) { return Run(b, out); }
 LawKind KindOf(const LawOptions& law) {
   if (law.law == "pinv") return LawKind::kPinv;
   if (law.law == "sr") return LawKind::kSr;
+  if (law.law == "sda") return LawKind::kSda;
   if (law.law == "lg") return LawKind::kLg;
   switch (law.index) {
     case IndexId::kV1:
@@ -545,8 +590,9 @@ bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run, st
     if (why) *why = reason;
     return false;
   };
-  if (law.law != "pinv" && law.law != "sr" && law.law != "lg" && law.law != "lee")
-    return no("only pinv, sr, lg and lee-V1, V2, V3, V5 have a batched kernel");
+  const std::string& n = law.law;
+  if (n != "pinv" && n != "sr" && n != "sda" && n != "lg" && n != "lee")
+    return no("only pinv, sr, sda, lg and lee-V1, V2, V3, V5 have a batched kernel");
   if (law.law == "lee") {
     const IndexId i = law.index;
     if (i != IndexId::kV1 && i != IndexId::kV2 && i != IndexId::kV3 && i != IndexId::kV5)
