@@ -123,8 +123,8 @@ BENCHMARK(BM_TorqueGenerationExperiment)->Unit(benchmark::kMillisecond)->Iterati
 // seed 20141201), 2 s at dt = 0.001 without recording; items = simulated steps, so items_per_second
 // is one core's Monte Carlo throughput for this law. Arg: 1 = [torque] recurrence (the committed
 // file), 0 = a libm sin per term and step.
-void BM_MonteCarloRun(benchmark::State& state, LawOptions o) {
-  const Array array = MakePyramid(4, kDefaultSkew);
+// Run `run` of seed 20141201 as experiments/monte_carlo.toml draws it, 2 s long.
+MonteCarloDraw BenchmarkDraw(const Array& array, long run) {
   const ArrayModel<kDynamic> draw_model(array);
   MonteCarloDrawOptions d;
   d.max_start_condition = 10;
@@ -132,7 +132,12 @@ void BM_MonteCarloRun(benchmark::State& state, LawOptions o) {
   d.frequency = {1.0, 3.0};
   d.duration = 2.0;
   const mc::EnvelopeTable table(array);
-  const MonteCarloDraw draw = DrawMonteCarloRun(d, 20141201, draw_model, &table, 0);
+  return DrawMonteCarloRun(d, 20141201, draw_model, &table, run);
+}
+
+void BM_MonteCarloRun(benchmark::State& state, LawOptions o) {
+  const Array array = MakePyramid(4, kDefaultSkew);
+  const MonteCarloDraw draw = BenchmarkDraw(array, 0);
   const ArrayModel<4> model(array);
   const Eigen::Vector4d gamma0 = draw.start.gamma0;
   TorqueRunOptions ro;
@@ -165,18 +170,10 @@ MONTE_CARLO_BENCHMARK(lg, Law("lg"));
 // items = simulated steps.
 void BM_MonteCarloBatch(benchmark::State& state, LawOptions o) {
   const Array array = MakePyramid(4, kDefaultSkew);
-  const ArrayModel<kDynamic> draw_model(array);
-  MonteCarloDrawOptions d;
-  d.max_start_condition = 10;
-  d.amplitude = {0.2, 0.6};
-  d.frequency = {1.0, 3.0};
-  d.duration = 2.0;
-  const mc::EnvelopeTable table(array);
   std::vector<MonteCarloDraw> draws;
   VecN<4> gamma0[4];
   const TorqueProfile* torque[4];
-  for (int j = 0; j < 4; ++j)
-    draws.push_back(DrawMonteCarloRun(d, 20141201, draw_model, &table, j));
+  for (int j = 0; j < 4; ++j) draws.push_back(BenchmarkDraw(array, j));
   for (int j = 0; j < 4; ++j) gamma0[j] = draws[j].start.gamma0, torque[j] = &draws[j].torque;
   const ArrayModel<4> model(array);
   TorqueRunOptions ro;

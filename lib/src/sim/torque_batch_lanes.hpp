@@ -318,4 +318,40 @@ struct alignas(32) StatsLanes {
   }
 };
 
+// x = A⁻¹b by SolveSymmetric3's fast path (SmallCholesky<3> from A's lower triangle, accepted if
+// every pivot is positive and finite and min/max ≥ 1e-14, then its solve): the lanes where it was
+// accepted and x is finite; the other lanes take the scalar law.
+CMGLAB_BATCH_INLINE Mask Solve3(const V4d a[9], const V4d b[3], V4d x[3]) {
+  const V4d d0 = a[0], inv0 = 1.0 / d0, l10 = a[1] * inv0, l20 = a[2] * inv0;
+  const V4d w0 = l10 * d0, d1 = a[4] - l10 * w0, inv1 = 1.0 / d1;
+  const V4d l21 = (a[5] - l20 * w0) * inv1;
+  const V4d v0 = l20 * d0, v1 = l21 * d1, d2 = (a[8] - l20 * v0) - l21 * v1, inv2 = 1.0 / d2;
+  Mask ok = (d0 > 0.0) & (d0 < kInf) & (d1 > 0.0) & (d1 < kInf) & (d2 > 0.0) & (d2 < kInf);
+  ok &= Min(Min(d0, d1), d2) >= 1e-14 * Max(Max(d0, d1), d2);
+  x[0] = b[0], x[1] = b[1], x[2] = b[2];
+  x[1] -= l10 * x[0];
+  x[2] -= l20 * x[0];
+  x[2] -= l21 * x[1];
+  x[2] *= inv2;
+  x[1] *= inv1;
+  x[1] -= l21 * x[2];
+  x[0] *= inv0;
+  x[0] -= l10 * x[1];
+  x[0] -= l20 * x[2];
+  return ok & Finite<3>(x);
+}
+
+// Eigen's 3×4 · 4 product F x: rows 0–1 ((p0 + p1) + p2) + p3, row 2 (p0 + p1) + (p2 + p3).
+CMGLAB_BATCH_INLINE void FTimes(const V4d (&f)[3][4], const V4d x[4], V4d out[3]) {
+  for (int r = 0; r < 3; ++r) {
+    const V4d p0 = f[r][0] * x[0], p1 = f[r][1] * x[1], p2 = f[r][2] * x[2], p3 = f[r][3] * x[3];
+    out[r] = r < 2 ? ((p0 + p1) + p2) + p3 : (p0 + p1) + (p2 + p3);
+  }
+}
+
+// Eigen's Fᵀw (4×3 · 3): (F0i w0 + F1i w1) + F2i w2.
+CMGLAB_BATCH_INLINE void FTransposeTimes(const V4d (&f)[3][4], const V4d w[3], V4d out[4]) {
+  for (int i = 0; i < 4; ++i) out[i] = (f[0][i] * w[0] + f[1][i] * w[1]) + f[2][i] * w[2];
+}
+
 }  // namespace cmglab::internal::batch
