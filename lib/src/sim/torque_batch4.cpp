@@ -1,5 +1,5 @@
-// Batched torque generation (torque_batch.hpp): four runs of one law (pinv, sr, lg, lee with V1,
-// V2, V3 or V5) stepped together, one per lane.
+// Batched torque generation (torque_batch.hpp): four runs of one law (pinv, sr, sda, lg, lee with
+// V1, V2, V3 or V5) stepped together, one per lane.
 //
 // Layout (structure of arrays): every per-run scalar of RunLoop (torque_simulation.cpp) is a
 // V4d, lane j = run j: the angles g[i], the entries of F (f[r][i]) and of A = FFᵀ (a[9],
