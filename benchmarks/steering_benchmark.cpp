@@ -207,6 +207,8 @@ MONTE_CARLO_BATCH_BENCHMARK(lee_V2_th0_1, Law("lee", IndexId::kV2, HessianMode::
 MONTE_CARLO_BATCH_BENCHMARK(lee_V3, Law("lee", IndexId::kV3));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V3_th0_1, Law("lee", IndexId::kV3, HessianMode::kPaper, 0.1));
 MONTE_CARLO_BATCH_BENCHMARK(lee_V5, Law("lee", IndexId::kV5));
+MONTE_CARLO_BATCH_BENCHMARK(lee_V4, Law("lee", IndexId::kV4));
+MONTE_CARLO_BATCH_BENCHMARK(lee_V6, Law("lee", IndexId::kV6));
 
 }  // namespace
 

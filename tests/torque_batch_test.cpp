@@ -135,13 +135,18 @@ TEST(TorqueBatch, EveryLaneIsTheScalarRunBitForBit) {
   LawOptions lee_v5 = lee_v3, lee_v5_limited = lee_v3;
   lee_v5.index = lee_v5_limited.index = IndexId::kV5;
   lee_v5_limited.limiter_threshold = 0.1;
-  LawOptions lee_v1 = lee_v3, lee_v2 = lee_v3, lee_v2_limited = lee_v3;
+  LawOptions lee_v1 = lee_v3, lee_v2 = lee_v3, lee_v2_limited = lee_v3, lee_v4 = lee_v3,
+             lee_v6 = lee_v3;
   lee_v1.index = IndexId::kV1;
+  lee_v4.index = IndexId::kV4;
+  lee_v6.index = IndexId::kV6;
   lee_v2.index = lee_v2_limited.index = IndexId::kV2;
   lee_v2_limited.limiter_threshold = 0.1;
   std::vector<std::pair<std::string, LawOptions>> laws = {{"lee-V1", lee_v1},
                                                           {"lee-V2", lee_v2},
                                                           {"lee-V2-th0.1", lee_v2_limited},
+                                                          {"lee-V4", lee_v4},
+                                                          {"lee-V6", lee_v6},
                                                           {"lee-V3", lee_v3},
                                                           {"lee-V3-th0.1", lee_v3_limited},
                                                           {"lee-V5", lee_v5},
@@ -221,9 +226,9 @@ TEST(TorqueBatch, WhatTheKernelDoesNotReproduceIsRefused) {
   EXPECT_TRUE(HasTorqueBatchKernel(o, run, &why)) << why;
   LawOptions lee = o;
   lee.law = "lee";
-  lee.index = IndexId::kV4;
+  lee.index = IndexId::kV7;
   EXPECT_FALSE(HasTorqueBatchKernel(lee, run, &why));
-  EXPECT_NE(why.find("lee-V1, V2, V3 and V5"), std::string::npos) << why;
+  EXPECT_NE(why.find("lee-V1 to V6"), std::string::npos) << why;
   LawOptions exact = lee;
   exact.index = IndexId::kV1;
   EXPECT_TRUE(HasTorqueBatchKernel(exact, run));

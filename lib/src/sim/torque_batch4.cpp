@@ -1,5 +1,5 @@
 // Batched torque generation (torque_batch.hpp): four runs of one law (pinv, sr, sda, lg, lee with
-// V1, V2, V3 or V5) stepped together, one per lane.
+// V1 to V6) stepped together, one per lane.
 //
 // Layout (structure of arrays): every per-run scalar of RunLoop (torque_simulation.cpp) is a
 // V4d, lane j = run j: the angles g[i], the entries of F (f[r][i]) and of A = FFᵀ (a[9],
@@ -27,7 +27,7 @@ namespace {
 using namespace internal::batch;
 
 // The laws with a batched step (HasTorqueBatchKernel).
-enum class LawKind { kPinv, kSr, kSda, kLg, kLeeV1, kLeeV2, kLeeV3, kLeeV5 };
+enum class LawKind { kPinv, kSr, kSda, kLg, kLeeV1, kLeeV2, kLeeV3, kLeeV4, kLeeV5, kLeeV6 };
 
 struct LawLanes {
   LawKind kind;
@@ -201,7 +201,11 @@ CMGLAB_BATCH_INLINE void Rates(const LawLanes& law, const KinematicsLanes& k, co
     } else if constexpr (kKind == LawKind::kLeeV5) {
       IndexV5(o, k, &x);
     } else {
-      ok = IndexSigma<kKind == LawKind::kLeeV1>(o, k, &x);
+      constexpr int index = kKind == LawKind::kLeeV1   ? 1
+                            : kKind == LawKind::kLeeV2 ? 2
+                            : kKind == LawKind::kLeeV4 ? 4
+                                                       : 6;
+      ok = IndexSigma<index>(o, k, &x);
     }
     ok &= Lee(o, k, u, x, st);
   }
@@ -277,6 +281,10 @@ CMGLAB_BATCH_INLINE bool Run(const Batch& b, TorqueRunStats* out) {
       return RunLanes<LawKind::kLeeV1>(b, out);
     case LawKind::kLeeV2:
       return RunLanes<LawKind::kLeeV2>(b, out);
+    case LawKind::kLeeV4:
+      return RunLanes<LawKind::kLeeV4>(b, out);
+    case LawKind::kLeeV6:
+      return RunLanes<LawKind::kLeeV6>(b, out);
   }
   return false;
 }
@@ -305,6 +313,10 @@ LawKind KindOf(const LawOptions& law) {
       return LawKind::kLeeV2;
     case IndexId::kV3:
       return LawKind::kLeeV3;
+    case IndexId::kV4:
+      return LawKind::kLeeV4;
+    case IndexId::kV6:
+      return LawKind::kLeeV6;
     default:
       return LawKind::kLeeV5;
   }
@@ -338,13 +350,15 @@ bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run, st
   };
   const std::string& n = law.law;
   if (n != "pinv" && n != "sr" && n != "sda" && n != "lg" && n != "lee")
-    return no("only pinv, sr, sda, lg and lee-V1, V2, V3, V5 have a batched kernel");
+    return no("only pinv, sr, sda, lg and lee-V1 to V6 have a batched kernel");
   if (law.law == "lee") {
     const IndexId i = law.index;
-    if (i != IndexId::kV1 && i != IndexId::kV2 && i != IndexId::kV3 && i != IndexId::kV5)
-      return no("only lee-V1, V2, V3 and V5 have a batched kernel of lee");
-    if ((i == IndexId::kV1 || i == IndexId::kV2) && law.hessian != HessianMode::kPaper)
-      return no("lee-V1 and V2 are batched in the paper's Hessian mode only");
+    const bool sigma =
+        i == IndexId::kV1 || i == IndexId::kV2 || i == IndexId::kV4 || i == IndexId::kV6;
+    if (!sigma && i != IndexId::kV3 && i != IndexId::kV5)
+      return no("only lee-V1 to V6 have a batched kernel of lee");
+    if (sigma && law.hessian != HessianMode::kPaper)
+      return no("lee-V1, V2, V4 and V6 are batched in the paper's Hessian mode only");
     if (law.W.size() > 0) return no("a weight matrix W");
     if (law.b_eigenvalue_floor) return no("the eigenvalue floor");
   }

@@ -1,5 +1,5 @@
 // The indices of the batched lee step (torque_batch4.cpp), four runs at a time: V3, V5 and the
-// σ-based V1, V2 in the paper's Hessian mode, each with the IEEE operations of its scalar
+// σ-based V1, V2, V4, V6 in the paper's Hessian mode, each with the IEEE operations of its scalar
 // evaluation (lib/src/indices/) in the same order, and ∇V5 for lg. Not part of the public API;
 // include it only in torque_batch4.cpp (see torque_batch_lanes.hpp).
 #pragma once
@@ -68,6 +68,18 @@ CMGLAB_BATCH_INLINE V4d Epsilon(const V4d& J, double th) {
   return Select(below, Max(J, Splat(0.0)) / (th > 0 ? th : 1.0), Splat(1.0));
 }
 
+// LimitGeneric: ε = LimiterEpsilon(J, Th), then ε∇V and ε²B̂ in the lanes where ε ≠ 1.
+CMGLAB_BATCH_INLINE void LimitLanes(const V4d& J, double th, IndexLanes* x) {
+  x->epsilon = Epsilon(J, th);
+  const Mask scaled = x->epsilon != 1.0;
+  if (!Any(scaled)) return;
+  const V4d e2 = x->epsilon * x->epsilon;
+  for (int i = 0; i < 4; ++i) {
+    x->grad[i] = Select(scaled, x->grad[i] * x->epsilon, x->grad[i]);
+    for (int j = 0; j < 4; ++j) x->hess[i][j] = Select(scaled, x->hess[i][j] * e2, x->hess[i][j]);
+  }
+}
+
 // V3 = −½ ln det A (EvalLogDet and its four-lane kernel; eq. 21 corrected): the value from libm's
 // log per lane, the derivatives over det_floored = max(det, 16ε‖A‖³), or Th where limited.
 CMGLAB_BATCH_INLINE void IndexV3(const LawOptions& o, const KinematicsLanes& k, IndexLanes* x) {
@@ -101,7 +113,6 @@ CMGLAB_BATCH_INLINE void IndexV5(const LawOptions& o, const KinematicsLanes& k, 
   alignas(32) V4d adj[9], det, ah[3][4], af[3][4], aF[3][4], aH[3][4];
   Adjugate(k.a, adj, &det);
   x->value = -0.5 * det;
-  x->epsilon = Epsilon(det, o.limiter_threshold);
   AdjTimes(adj, k.h, ah);
   AdjTimes(adj, k.f, af);
   AdjTimes(k.a, k.f, aF);
@@ -120,14 +131,7 @@ CMGLAB_BATCH_INLINE void IndexV5(const LawOptions& o, const KinematicsLanes& k, 
       if (i == j) h = h + 2.0 * (Dot3(k.h, ah, i, i) - Dot3(k.f, af, i, i));
       x->hess[i][j] = h * -0.5;
     }
-  // LimitGeneric: ε∇V and ε²B̂ where ε ≠ 1.
-  const Mask scaled = x->epsilon != 1.0;
-  if (!Any(scaled)) return;
-  const V4d e2 = x->epsilon * x->epsilon;
-  for (int i = 0; i < 4; ++i) {
-    x->grad[i] = Select(scaled, x->grad[i] * x->epsilon, x->grad[i]);
-    for (int j = 0; j < 4; ++j) x->hess[i][j] = Select(scaled, x->hess[i][j] * e2, x->hess[i][j]);
-  }
+  LimitLanes(det, o.limiter_threshold, x);
 }
 
 // if (λ_a < λ_b) swap them and rows a, b of XᵀF and XᵀH, lane by lane.
@@ -181,17 +185,10 @@ CMGLAB_BATCH_INLINE void OrderVectors(int i, int j, V4d val[3], V4d (&vec)[3][3]
 // another path (A nearly isotropic or not finite, a degenerate cross product) is computed by
 // Compute itself.
 CMGLAB_BATCH_INLINE void Eigenvectors(const KinematicsLanes& k, V4d X[9]) {
-  const V4d* a = k.a;
-  const V4d q = ((a[0] + a[4]) + a[8]) / 3;
-  const V4d b00 = a[0] - q, b11 = a[4] - q, b22 = a[8] - q, b01 = a[3], b02 = a[6], b12 = a[7];
-  const V4d p2 =
-      (((b00 * b00 + b11 * b11) + b22 * b22) + 2 * ((b01 * b01 + b02 * b02) + b12 * b12)) / 6;
-  Mask ok = p2 >= std::numeric_limits<double>::min();
-  const V4d ip = 1 / Sqrt(Select(ok, p2, Splat(1.0)));
-  const V4d c00 = b00 * ip, c11 = b11 * ip, c22 = b22 * ip, c01 = b01 * ip, c02 = b02 * ip,
-            c12 = b12 * ip;
-  const V4d half_det = 0.5 * ((c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02)) +
-                              c02 * (c01 * c12 - c11 * c02));
+  ShiftedLanes sh;
+  Mask ok = Shift(k.a, &sh);
+  const V4d c00 = sh.c00, c11 = sh.c11, c22 = sh.c22, c01 = sh.c01, c02 = sh.c02, c12 = sh.c12;
+  const V4d half_det = sh.half_det;
   const V4d r = Min(Abs(half_det), Splat(1.0));
   alignas(32) V4d beta = Splat(0.0);
   for (int j = 0; j < 4; ++j)
@@ -244,11 +241,63 @@ CMGLAB_BATCH_INLINE void Eigenvectors(const KinematicsLanes& k, V4d X[9]) {
   }
 }
 
-// V1 = σ1/σ3 and V2 = −ln σ3 with the paper's Hessian (ComputeSigmaData, EvalConditionNumber,
-// EvalLogSigmaMin): eigenvectors per lane, λ_k = ‖Fᵀx_k‖² (descending), σ_k, σ_k,i = λ_k,i/(2σ_k)
-// and the paper's σ_k,ii = −(x_kᵀf_i)²/σ_k. False in the lanes whose eigenvalues form a group
-// (a repeated pair within 1e-9 λ1: the scalar law averages them).
-template <bool kConditionNumber>
+// The index from σ1, σ3 (s3e floored), σ_k,i (d) and the paper's diagonal σ_k,ii (d2).
+template <int kIndex>
+CMGLAB_BATCH_INLINE void SigmaIndex(const V4d& s1, const V4d& s3, const V4d& s3e,
+                                    const V4d (&d)[3][4], const V4d (&d2)[3][4], IndexLanes* x) {
+  const V4d* d1 = d[0];
+  const V4d* d3 = d[2];
+  if constexpr (kIndex == 1) {
+    x->value = Select(s3 > 0.0, s1 / Select(s3 > 0.0, s3, Splat(1.0)), Splat(kInf));
+    const V4d inv2 = 1.0 / (s3e * s3e), c1 = s1 / (s3e * s3e), c2 = s1 * inv2;
+    const V4d c3 = 2 * s1 * inv2 / s3e;
+    for (int i = 0; i < 4; ++i) {
+      x->grad[i] = d1[i] / s3e - c1 * d3[i];
+      for (int j = 0; j < 4; ++j) {
+        const V4d h0 = i == j ? d2[0][i] : Splat(0.0), h2 = i == j ? d2[2][i] : Splat(0.0);
+        x->hess[i][j] =
+            ((h0 / s3e - inv2 * (d1[i] * d3[j] + d3[i] * d1[j])) - c2 * h2) + (c3 * d3[i]) * d3[j];
+      }
+    }
+  } else if constexpr (kIndex == 4) {
+    // V4 = −σ3 (EvalSigmaMin): −σ3,i and −σ3,ij.
+    x->value = -s3;
+    for (int i = 0; i < 4; ++i) {
+      x->grad[i] = -d3[i];
+      for (int j = 0; j < 4; ++j) x->hess[i][j] = -(i == j ? d2[2][i] : Splat(0.0));
+    }
+  } else if constexpr (kIndex == 6) {
+    // V6 = ½(σ1 − σ3)² (EvalSigmaGap): gap·d and d dᵀ + gap (σ1,ij − σ3,ij), d = σ1,i − σ3,i.
+    const V4d gap = s1 - s3;
+    x->value = 0.5 * gap * gap;
+    alignas(32) V4d dd[4];
+    for (int i = 0; i < 4; ++i) dd[i] = d1[i] - d3[i];
+    for (int i = 0; i < 4; ++i) {
+      x->grad[i] = gap * dd[i];
+      for (int j = 0; j < 4; ++j) {
+        const V4d h0 = i == j ? d2[0][i] : Splat(0.0), h2 = i == j ? d2[2][i] : Splat(0.0);
+        x->hess[i][j] = dd[i] * dd[j] + gap * (h0 - h2);
+      }
+    }
+  } else {
+    for (int j = 0; j < 4; ++j) x->value[j] = s3[j] > 0 ? -std::log(s3[j]) : kInf;
+    const V4d s3e2 = s3e * s3e;
+    for (int i = 0; i < 4; ++i) {
+      x->grad[i] = -d3[i] / s3e;
+      for (int j = 0; j < 4; ++j) {
+        const V4d h2 = i == j ? d2[2][i] : Splat(0.0);
+        x->hess[i][j] = (d3[i] * d3[j] - s3e * h2) / s3e2;
+      }
+    }
+  }
+}
+
+// V1 = σ1/σ3, V2 = −ln σ3, V4 = −σ3 and V6 = ½(σ1 − σ3)² with the paper's Hessian
+// (ComputeSigmaData, EvalConditionNumber, EvalLogSigmaMin, EvalSigmaMin, EvalSigmaGap):
+// eigenvectors per lane, λ_k = ‖Fᵀx_k‖² (descending), σ_k, σ_k,i = λ_k,i/(2σ_k) and the paper's
+// σ_k,ii = −(x_kᵀf_i)²/σ_k. False in the lanes whose eigenvalues form a group (a repeated pair
+// within 1e-9 λ1: the scalar law averages them).
+template <int kIndex>  // 1, 2, 4 or 6: V1, V2, V4, V6
 CMGLAB_BATCH_INLINE Mask IndexSigma(const LawOptions& o, const KinematicsLanes& k, IndexLanes* x) {
   alignas(32) V4d X[9], xtf[3][4], xth[3][4], lambda[3];
   Eigenvectors(k, X);
@@ -279,42 +328,8 @@ CMGLAB_BATCH_INLINE Mask IndexSigma(const LawOptions& o, const KinematicsLanes& 
       d[c][i] = d[c][i] / (2 * se[c]);                   // σ_c,i = λ_c,i/(2σ_c)
     }
   }
-  const V4d s1 = sigma[0], s3 = sigma[2], s3e = se[2];
-  const V4d* d1 = d[0];
-  const V4d* d3 = d[2];
-  if constexpr (kConditionNumber) {
-    x->value = Select(s3 > 0.0, s1 / Select(s3 > 0.0, s3, Splat(1.0)), Splat(kInf));
-    const V4d inv2 = 1.0 / (s3e * s3e), c1 = s1 / (s3e * s3e), c2 = s1 * inv2;
-    const V4d c3 = 2 * s1 * inv2 / s3e;
-    for (int i = 0; i < 4; ++i) {
-      x->grad[i] = d1[i] / s3e - c1 * d3[i];
-      for (int j = 0; j < 4; ++j) {
-        const V4d h0 = i == j ? d2[0][i] : Splat(0.0), h2 = i == j ? d2[2][i] : Splat(0.0);
-        x->hess[i][j] =
-            ((h0 / s3e - inv2 * (d1[i] * d3[j] + d3[i] * d1[j])) - c2 * h2) + (c3 * d3[i]) * d3[j];
-      }
-    }
-  } else {
-    for (int j = 0; j < 4; ++j) x->value[j] = s3[j] > 0 ? -std::log(s3[j]) : kInf;
-    const V4d s3e2 = s3e * s3e;
-    for (int i = 0; i < 4; ++i) {
-      x->grad[i] = -d3[i] / s3e;
-      for (int j = 0; j < 4; ++j) {
-        const V4d h2 = i == j ? d2[2][i] : Splat(0.0);
-        x->hess[i][j] = (d3[i] * d3[j] - s3e * h2) / s3e2;
-      }
-    }
-  }
-  // LimitGeneric on J = σ3.
-  x->epsilon = Epsilon(s3, o.limiter_threshold);
-  const Mask scaled = x->epsilon != 1.0;
-  if (Any(scaled)) {
-    const V4d e2 = x->epsilon * x->epsilon;
-    for (int i = 0; i < 4; ++i) {
-      x->grad[i] = Select(scaled, x->grad[i] * x->epsilon, x->grad[i]);
-      for (int j = 0; j < 4; ++j) x->hess[i][j] = Select(scaled, x->hess[i][j] * e2, x->hess[i][j]);
-    }
-  }
+  SigmaIndex<kIndex>(sigma[0], sigma[2], se[2], d, d2, x);
+  LimitLanes(sigma[2], o.limiter_threshold, x);  // J = σ3
   return distinct;
 }
 

@@ -195,20 +195,33 @@ CMGLAB_BATCH_INLINE void Order(V4d* a, V4d* b) {
   return SymmetricEigenvalues3(LaneA(k, j));
 }
 
-// SymmetricEigenvalues3(A) per lane, its deflated-quadratic path; a lane that needs another path
-// (A nearly isotropic or not finite, a nearly repeated pair) is computed by the scalar function.
-CMGLAB_BATCH_INLINE void Eigenvalues(const KinematicsLanes& k, V4d lambda[3]) {
-  const V4d* a = k.a;
+// SymmetricEigen3::Shift per lane: C = (A − qI)/p with q = tr A/3, p² = tr (A − qI)²/6, and
+// det C / 2. False in the lanes where p² is below the smallest normal number (or not finite).
+struct alignas(32) ShiftedLanes {
+  V4d q, p, c00, c11, c22, c01, c02, c12, half_det;
+};
+CMGLAB_BATCH_INLINE Mask Shift(const V4d a[9], ShiftedLanes* c) {
   const V4d q = ((a[0] + a[4]) + a[8]) / 3;
   const V4d b00 = a[0] - q, b11 = a[4] - q, b22 = a[8] - q, b01 = a[3], b02 = a[6], b12 = a[7];
   const V4d p2 =
       (((b00 * b00 + b11 * b11) + b22 * b22) + 2 * ((b01 * b01 + b02 * b02) + b12 * b12)) / 6;
-  Mask ok = p2 >= std::numeric_limits<double>::min();
+  const Mask ok = p2 >= std::numeric_limits<double>::min();
   const V4d p = Sqrt(Select(ok, p2, Splat(1.0))), ip = 1 / p;
-  const V4d c00 = b00 * ip, c11 = b11 * ip, c22 = b22 * ip, c01 = b01 * ip, c02 = b02 * ip,
-            c12 = b12 * ip;
-  const V4d half_det = 0.5 * ((c00 * (c11 * c22 - c12 * c12) - c01 * (c01 * c22 - c12 * c02)) +
-                              c02 * (c01 * c12 - c11 * c02));
+  c->q = q, c->p = p;
+  c->c00 = b00 * ip, c->c11 = b11 * ip, c->c22 = b22 * ip;
+  c->c01 = b01 * ip, c->c02 = b02 * ip, c->c12 = b12 * ip;
+  c->half_det = 0.5 * ((c->c00 * (c->c11 * c->c22 - c->c12 * c->c12) -
+                        c->c01 * (c->c01 * c->c22 - c->c12 * c->c02)) +
+                       c->c02 * (c->c01 * c->c12 - c->c11 * c->c02));
+  return ok;
+}
+
+// SymmetricEigenvalues3(A) per lane, its deflated-quadratic path; a lane that needs another path
+// (A nearly isotropic or not finite, a nearly repeated pair) is computed by the scalar function.
+CMGLAB_BATCH_INLINE void Eigenvalues(const KinematicsLanes& k, V4d lambda[3]) {
+  ShiftedLanes sh;
+  Mask ok = Shift(k.a, &sh);
+  const V4d q = sh.q, p = sh.p, half_det = sh.half_det;
   const V4d w = 1 - Min(Abs(half_det), Splat(1.0)), w2 = w * w;
   V4d u =
       w * ((0.22226584581363829 + 0.032372097193280575 * w) +

@@ -30,8 +30,8 @@ namespace cmglab {
 inline constexpr int kTorqueBatchLanes = 4;
 
 // Whether a batched kernel steps this law with these options (else false, the reason in *why).
-// Today: pinv, sr, lg, and lee with V3 or V5 (any limiter threshold) or with V1 or V2 in the
-// paper's Hessian mode (any threshold), W = I and no eigenvalue floor; the analytic back-end, no
+// Today: pinv, sr, sda, lg, and lee with V3 or V5 (any limiter threshold) or with V1, V2, V4 or
+// V6 in the paper's Hessian mode (any threshold), W = I and no eigenvalue floor; the analytic back-end, no
 // rate limit, no recording, no reported index and no encounter classification (the Monte Carlo's
 // settings). The four profiles must be sinusoids of one shape (RunTorqueGenerationBatch4).
 bool HasTorqueBatchKernel(const LawOptions& law, const TorqueRunOptions& run,
