@@ -18,8 +18,6 @@
 #include "torque_batch_indices.hpp"
 #include "torque_batch_lanes.hpp"
 
-#pragma GCC diagnostic ignored "-Wpsabi"  // as in torque_batch_lanes.hpp
-
 namespace cmglab {
 
 namespace {
@@ -100,12 +98,10 @@ CMGLAB_BATCH_INLINE Mask Lee(const LawOptions& o, const KinematicsLanes& k, cons
   }
   // M = F Y (rows 0–1 in sequence, row 2 in pairs), rhs = u + ρ F B⁻¹n.
   alignas(32) V4d mm[9], bn[4], fbn[3], rhs[3], v[3];
-  for (int c = 0; c < 3; ++c)
-    for (int r = 0; r < 3; ++r) {
-      const V4d p0 = k.f[r][0] * y[0][c], p1 = k.f[r][1] * y[1][c], p2 = k.f[r][2] * y[2][c],
-                p3 = k.f[r][3] * y[3][c];
-      mm[r + 3 * c] = r < 2 ? ((p0 + p1) + p2) + p3 : (p0 + p1) + (p2 + p3);
-    }
+  for (int c = 0; c < 3; ++c) {
+    alignas(32) const V4d yc[4] = {y[0][c], y[1][c], y[2][c], y[3][c]};
+    FTimes(k.f, yc, mm + 3 * c);
+  }
   for (int i = 0; i < 4; ++i) bn[i] = y[i][3];
   FTimes(k.f, bn, fbn);
   for (int r = 0; r < 3; ++r) rhs[r] = u[r] + o.rho * fbn[r];

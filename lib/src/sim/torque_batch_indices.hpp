@@ -8,8 +8,6 @@
 #include "cmglab/symmetric_eigen3.hpp"
 #include "torque_batch_lanes.hpp"
 
-#pragma GCC diagnostic ignored "-Wpsabi"  // as in torque_batch_lanes.hpp
-
 namespace cmglab::internal::batch {
 
 // adj A and det A as ComputeDeterminantData forms them (A(r, c) = a[r + 3c]).
@@ -54,14 +52,6 @@ struct alignas(32) IndexLanes {
   alignas(32) V4d value, epsilon, grad[4], hess[4][4];
 };
 
-// ‖A‖ as Eigen's Matrix3d::norm() sums it: (((q0 + q2) + (q4 + q6)) + ((q1 + q3) + (q5 + q7))) +
-// q8.
-CMGLAB_BATCH_INLINE V4d Norm3x3(const V4d a[9]) {
-  alignas(32) V4d sq[9];
-  for (int e = 0; e < 9; ++e) sq[e] = a[e] * a[e];
-  return Sqrt((((sq[0] + sq[2]) + (sq[4] + sq[6])) + ((sq[1] + sq[3]) + (sq[5] + sq[7]))) + sq[8]);
-}
-
 // LimiterEpsilon(J, Th): 1 unless Th > 0 and J < Th, then max(J, 0)/Th.
 CMGLAB_BATCH_INLINE V4d Epsilon(const V4d& J, double th) {
   const Mask below = th > 0 ? (J < th) : Mask{0, 0, 0, 0};
@@ -85,7 +75,7 @@ CMGLAB_BATCH_INLINE void LimitLanes(const V4d& J, double th, IndexLanes* x) {
 CMGLAB_BATCH_INLINE void IndexV3(const LawOptions& o, const KinematicsLanes& k, IndexLanes* x) {
   alignas(32) V4d adj[9], det, ah[3][4], af[3][4], fah[4][4];
   Adjugate(k.a, adj, &det);
-  const V4d norm = Norm3x3(k.a);
+  const V4d norm = k.norm;
   const V4d tol = 16 * std::numeric_limits<double>::epsilon() * norm * norm * norm;
   const V4d floored = Max(det, tol);
   for (int j = 0; j < 4; ++j) x->value[j] = det[j] <= tol[j] ? kInf : -0.5 * std::log(det[j]);
@@ -316,7 +306,7 @@ CMGLAB_BATCH_INLINE Mask IndexSigma(const LawOptions& o, const KinematicsLanes& 
   const Mask distinct = ((lambda[0] - lambda[1]) > 1e-9 * lambda[0]) &
                         ((lambda[1] - lambda[2]) > 1e-9 * lambda[0]);  // kGroupTolerance
   // GroupedSigmas for three groups of one: σ_k = √λ_k above 16ε‖A‖, else 0; floored at √(16ε‖A‖).
-  const V4d lam_tol = 16 * std::numeric_limits<double>::epsilon() * Norm3x3(k.a);
+  const V4d lam_tol = 16 * std::numeric_limits<double>::epsilon() * k.norm;
   const V4d floor = Sqrt(lam_tol);
   alignas(32) V4d sigma[3], se[3], d[3][4], d2[3][4];
   for (int c = 0; c < 3; c += 2) {

@@ -18,7 +18,8 @@
 
 // The helpers below take and return vectors by value; every one is always inlined into one of the
 // two variants, so no vector crosses a call and GCC's note on the ABI of AVX-sized vectors does
-// not apply.
+// not apply. (The pragma holds for the rest of the including file: torque_batch4.cpp and
+// torque_batch_indices.hpp rely on it.)
 #pragma GCC diagnostic ignored "-Wpsabi"
 // Every V4d kept in memory is declared alignas(32): in this file's baseline compilation GCC gives
 // the 32-byte vector type 16-byte alignment, while the AVX2 variant accesses it with aligned
@@ -137,11 +138,13 @@ class alignas(32) SequenceLanes {
 };
 
 // F and A = FFᵀ of four runs (Kinematics4: eq. 3 with SinCosLanes, A in Eigen's orders).
+// h only for a law that reads it (ComputeKinematics<true>); norm = ‖A‖, which the conditioning and
+// the determinant data both need, formed once.
 struct alignas(32) KinematicsLanes {
   alignas(32) V4d f[3][4];  // f[r][i] = F(r, i)
-  alignas(
-      32) V4d h[3][4];   // h[r][i] = H(r, i), filled for a law that asks (ComputeKinematics<true>)
-  alignas(32) V4d a[9];  // A, column-major
+  alignas(32) V4d h[3][4];  // h[r][i] = H(r, i)
+  alignas(32) V4d a[9];     // A, column-major
+  alignas(32) V4d norm;     // ‖A‖ (Eigen's Matrix3d::norm)
 };
 
 // Σ_i x_i y_i over the four gimbals: ((p0 + p1) + p2) + p3, and (p0 + p1) + (p2 + p3).
@@ -174,6 +177,11 @@ CMGLAB_BATCH_INLINE bool ComputeKinematics(const ArrayModel<4>& m, const V4d g[4
   k->a[2] = SumInPairs(f[0], f[2]), k->a[3] = k->a[1], k->a[4] = SumInSequence(f[1], f[1]);
   k->a[5] = SumInPairs(f[1], f[2]), k->a[6] = SumInSequence(f[0], f[2]);
   k->a[7] = SumInSequence(f[1], f[2]), k->a[8] = SumInPairs(f[2], f[2]);
+  // Eigen's Matrix3d::norm(): (((q0 + q2) + (q4 + q6)) + ((q1 + q3) + (q5 + q7))) + q8.
+  alignas(32) V4d sq[9];
+  for (int e = 0; e < 9; ++e) sq[e] = k->a[e] * k->a[e];
+  k->norm =
+      Sqrt((((sq[0] + sq[2]) + (sq[4] + sq[6])) + ((sq[1] + sq[3]) + (sq[5] + sq[7]))) + sq[8]);
   return true;
 }
 
@@ -246,12 +254,7 @@ CMGLAB_BATCH_INLINE void Eigenvalues(const KinematicsLanes& k, V4d lambda[3]) {
 CMGLAB_BATCH_INLINE void Conditioning(const KinematicsLanes& k, V4d* sigma3, V4d* kappa) {
   alignas(32) V4d lambda[3];
   Eigenvalues(k, lambda);
-  // Eigen's Matrix3d::norm(): (((q0 + q2) + (q4 + q6)) + ((q1 + q3) + (q5 + q7))) + q8.
-  alignas(32) V4d sq[9];
-  for (int e = 0; e < 9; ++e) sq[e] = k.a[e] * k.a[e];
-  const V4d norm =
-      Sqrt((((sq[0] + sq[2]) + (sq[4] + sq[6])) + ((sq[1] + sq[3]) + (sq[5] + sq[7]))) + sq[8]);
-  const V4d tol = 16 * std::numeric_limits<double>::epsilon() * norm;
+  const V4d tol = 16 * std::numeric_limits<double>::epsilon() * k.norm;
   const V4d s0 = Select(lambda[0] > tol, Sqrt(lambda[0]), Splat(0.0));
   *sigma3 = Select(lambda[2] > tol, Sqrt(lambda[2]), Splat(0.0));
   *kappa = Select(*sigma3 > 0, s0 / Select(*sigma3 > 0, *sigma3, Splat(1.0)), Splat(kInf));
